@@ -109,8 +109,8 @@ LIMITS = {
     "ankle_roll": (-0.4, 0.4, LEG_EFFORT, LEG_VEL),
 }
 
-# Suggested slightly bent standing posture for walking (README). It obeys the
-# flat-foot rules hip_pitch + knee + ankle_pitch = 0 and hip_roll + ankle_roll = 0.
+# Suggested slightly bent standing posture for walking (README). No leg roll, so
+# the soles are flat because hip_pitch + knee + ankle_pitch = 0.
 WALKING_POSTURE = {
     "torso_pitch": 0.1,
     "torso_roll": 0.0,
