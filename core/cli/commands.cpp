@@ -1,0 +1,389 @@
+#include "commands.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "ocelot/config.hpp"
+#include "ocelot/derivative_check.hpp"
+#include "ocelot/error.hpp"
+#include "ocelot/output.hpp"
+#include "ocelot/registry.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ocelot::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+NlpSolver* g_solver = nullptr;
+
+extern "C" void onSignal(int) {
+  g_stop.store(true);
+  if (g_solver) g_solver->requestStop();
+}
+
+struct Options {
+  std::string config;
+  std::string output;
+  std::vector<std::string> sets;
+  bool json = false, markdown = false, help = false, quiet = false;
+  uint64_t seed = 42;
+};
+
+// Parses the options shared by the commands; unknown options are errors.
+Options parse(const std::vector<std::string>& args, const std::vector<std::string>& allowed,
+              bool wants_config, const char* command) {
+  Options o;
+  auto allowedOpt = [&](const std::string& a) {
+    return std::find(allowed.begin(), allowed.end(), a) != allowed.end();
+  };
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size())
+        throw ConfigError(std::string(command) + ": " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else if (a.rfind("--", 0) == 0 && !allowedOpt(a)) {
+      throw ConfigError(std::string(command) + ": unknown option '" + a + "'" + [&] {
+        const std::string near = closestMatch(a, allowed);
+        return near.empty() ? std::string() : " (did you mean '" + near + "'?)";
+      }());
+    } else if (a == "--set") {
+      o.sets.push_back(value());
+    } else if (a == "--output") {
+      o.output = value();
+    } else if (a == "--json") {
+      o.json = true;
+    } else if (a == "--markdown") {
+      o.markdown = true;
+    } else if (a == "--quiet") {
+      o.quiet = true;
+    } else if (a == "--seed") {
+      o.seed = std::stoull(value());
+    } else if (wants_config && o.config.empty()) {
+      o.config = a;
+    } else {
+      throw ConfigError(std::string(command) + ": unexpected argument '" + a + "'");
+    }
+  }
+  if (!o.help && wants_config && o.config.empty())
+    throw ConfigError(std::string(command) + ": missing CONFIG argument (see --help)");
+  return o;
+}
+
+Config loadWithOverrides(const Options& o) {
+  Config c = loadConfig(o.config);
+  for (const auto& s : o.sets) applyOverride(c, s);
+  return c;
+}
+
+void loadPlugins(PluginRegistry& registry, const Config* config) {
+  registry.setSearchPath(config ? configPluginDirs(*config) : std::vector<std::string>{});
+  registry.loadAll();
+}
+
+int reportError(const std::exception& e) {
+  std::cerr << "ocelot: error: " << e.what() << "\n";
+  return 1;
+}
+
+std::string paramDefault(const ParamSpec& p) {
+  if (p.required) return "(required)";
+  if (p.optional) return "(optional)";
+  return p.default_value;
+}
+
+std::string paramRange(const ParamSpec& p) {
+  std::ostringstream os;
+  if (p.min) os << (p.min_exclusive ? "> " : ">= ") << *p.min;
+  if (p.max) os << (p.min ? ", " : "") << "<= " << *p.max;
+  if (!p.choices.empty()) {
+    for (size_t i = 0; i < p.choices.size(); ++i) os << (i ? " | " : "") << p.choices[i];
+  }
+  if (p.list_size) os << (os.tellp() > 0 ? ", " : "") << *p.list_size << " values";
+  return os.str();
+}
+
+std::string mdEscape(std::string s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|')
+      out += "\\|";
+    else if (c == '\n')
+      out += ' ';
+    else
+      out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+int cmdPlugins(const std::vector<std::string>& args) {
+  try {
+    Options o = parse(args, {"--json", "--markdown", "--help"}, false, "plugins");
+    if (o.help) {
+      std::cout << "usage: ocelot plugins [--json|--markdown]\n\n"
+                   "Lists every plugin found on the search path with its kind, name, library,\n"
+                   "description and parameter schema. --markdown prints the config reference\n"
+                   "(docs/config-reference.md is generated this way).\n";
+      return 0;
+    }
+    PluginRegistry registry;
+    loadPlugins(registry, nullptr);
+    const auto classes = registry.classes();
+    if (o.json) {
+      std::cout << "[";
+      for (size_t i = 0; i < classes.size(); ++i) {
+        const PluginClass& c = *classes[i];
+        std::cout << (i ? "," : "") << "\n  {\"kind\": " << jsonEscape(pluginKindName(c.kind))
+                  << ", \"name\": " << jsonEscape(c.name)
+                  << ", \"library\": " << jsonEscape(c.library)
+                  << ", \"description\": " << jsonEscape(c.description) << ", \"parameters\": [";
+        const auto& ps = c.schema.params();
+        for (size_t j = 0; j < ps.size(); ++j) {
+          const ParamSpec& p = ps[j];
+          std::cout << (j ? ", " : "") << "{\"name\": " << jsonEscape(p.name)
+                    << ", \"type\": " << jsonEscape(paramTypeName(p.type)) << ", \"default\": "
+                    << (p.required || p.optional ? "null" : jsonEscape(p.default_value))
+                    << ", \"required\": " << (p.required ? "true" : "false")
+                    << ", \"range\": " << jsonEscape(paramRange(p))
+                    << ", \"doc\": " << jsonEscape(p.doc) << "}";
+        }
+        std::cout << "]}";
+      }
+      std::cout << "\n]\n";
+      return 0;
+    }
+    if (o.markdown) {
+      std::cout << "# Config reference\n\n"
+                   "Generated by `ocelot plugins --markdown` from the plugins' own parameter\n"
+                   "schemas; do not edit by hand (a test fails when it is stale).\n"
+                   "Config structure: see [getting-started.md](getting-started.md).\n";
+      for (auto kind : allPluginKinds()) {
+        const auto of_kind = registry.classes(kind);
+        if (of_kind.empty()) continue;
+        std::cout << "\n## " << pluginKindName(kind) << " plugins\n";
+        for (const PluginClass* c : of_kind) {
+          std::cout << "\n### `" << c->name << "`\n\n"
+                    << c->description << "\n\nLibrary: `"
+                    << fs::path(c->library).filename().string() << "`\n\n";
+          if (c->schema.params().empty()) {
+            std::cout << "No parameters.\n";
+            continue;
+          }
+          std::cout << "| key | type | default | allowed | description |\n"
+                       "|---|---|---|---|---|\n";
+          for (const auto& p : c->schema.params())
+            std::cout << "| `" << p.name << "` | " << paramTypeName(p.type) << " | "
+                      << mdEscape(paramDefault(p)) << " | " << mdEscape(paramRange(p)) << " | "
+                      << mdEscape(p.doc) << " |\n";
+          if (c->schema.allowsUnknown()) std::cout << "\nOther keys are passed through.\n";
+        }
+      }
+      return 0;
+    }
+    for (const PluginClass* c : classes) {
+      std::cout << std::left << std::setw(12) << pluginKindName(c->kind) << std::setw(26) << c->name
+                << c->description << "\n"
+                << std::setw(12) << ""
+                << "library: " << c->library << "\n";
+      for (const auto& p : c->schema.params())
+        std::cout << std::setw(14) << "" << p.name << " (" << paramTypeName(p.type) << ", "
+                  << paramDefault(p) << (paramRange(p).empty() ? "" : "; " + paramRange(p))
+                  << "): " << p.doc << "\n";
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    return reportError(e);
+  }
+}
+
+int cmdValidate(const std::vector<std::string>& args) {
+  try {
+    Options o = parse(args, {"--set", "--help"}, true, "validate");
+    if (o.help) {
+      std::cout << "usage: ocelot validate CONFIG [--set a.b.c=VALUE]...\n\n"
+                   "Loads the plugins, validates every section and parameter, builds and\n"
+                   "transcribes the problem, and checks that the solver can handle it, without\n"
+                   "solving. Exits non-zero with the first error.\n";
+      return 0;
+    }
+    Config c = loadWithOverrides(o);
+    PluginRegistry registry;
+    loadPlugins(registry, &c);
+    Setup s = buildSetup(c, registry);
+    auto nlp = s.transcription->transcribe(s.problem);
+    const auto& st = nlp->structure();
+    const auto cap = s.solver->capabilities();
+    if (cap.max_variables >= 0 && st.num_variables > cap.max_variables)
+      throw ConfigError(c.file + ": the solver handles at most " +
+                        std::to_string(cap.max_variables) + " variables; this problem has " +
+                        std::to_string(st.num_variables));
+    std::cout << c.file << ": valid: " << s.problem->layout.numStates() << " states, "
+              << s.problem->layout.numControls() << " controls, "
+              << s.problem->layout.numParameters() << " parameters per knot; "
+              << s.problem->horizon.numKnots() << " knots; NLP with " << st.num_variables
+              << " variables, " << st.num_constraints << " constraints, " << st.jac_rows.size()
+              << " Jacobian and " << st.hess_rows.size() << " Hessian nonzeros\n";
+    return 0;
+  } catch (const std::exception& e) {
+    return reportError(e);
+  }
+}
+
+int cmdCheck(const std::vector<std::string>& args) {
+  try {
+    Options o = parse(args, {"--set", "--seed", "--help"}, true, "check");
+    if (o.help) {
+      std::cout << "usage: ocelot check CONFIG [--seed N] [--set a.b.c=VALUE]...\n\n"
+                   "Compares the Jacobian and Lagrangian-Hessian blocks of every plugin in the\n"
+                   "config (and the integrator's defect) with central finite differences at\n"
+                   "seeded random points near the initial guess, checks that no nonzero falls\n"
+                   "outside the declared sparsity, and reports the worst entry by plugin, row\n"
+                   "and variable. Exits 1 when a check fails.\n";
+      return 0;
+    }
+    Config c = loadWithOverrides(o);
+    PluginRegistry registry;
+    loadPlugins(registry, &c);
+    Setup s = buildSetup(c, registry);
+    CheckOptions opt;
+    opt.seed = o.seed;
+    opt.sample_scale = 0.05;
+    std::cout << "derivative check, seed " << opt.seed << "\n";
+    CheckReport r = checkProblem(*s.problem, opt);
+    std::cout << r.summary() << "\n";
+    return r.passed ? 0 : 1;
+  } catch (const std::exception& e) {
+    return reportError(e);
+  }
+}
+
+int cmdRun(const std::vector<std::string>& args) {
+  try {
+    Options o = parse(args, {"--set", "--output", "--quiet", "--help"}, true, "run");
+    if (o.help) {
+      std::cout << "usage: ocelot run CONFIG --output DIR [--set a.b.c=VALUE]... [--quiet]\n\n"
+                   "Solves the problem once, or, when the config has an 'mpc' section, runs the\n"
+                   "receding horizon for mpc.duration seconds with a progress line per\n"
+                   "iteration. Writes DIR/trajectory.csv and DIR/summary.json as it goes\n"
+                   "(see docs/output-formats.md). Ctrl-C stops cleanly with both files valid.\n";
+      return 0;
+    }
+    if (o.output.empty()) throw ConfigError("run: missing --output DIR");
+    Config c = loadWithOverrides(o);
+    PluginRegistry registry;
+    loadPlugins(registry, &c);
+    Setup s = buildSetup(c, registry);
+    auto nlp = s.transcription->transcribe(s.problem);
+    const auto cap = s.solver->capabilities();
+    if (cap.max_variables >= 0 && nlp->structure().num_variables > cap.max_variables)
+      throw ConfigError(c.file + ": solver '" + c.root["solver"]["plugin"].as<std::string>() +
+                        "' handles at most " + std::to_string(cap.max_variables) +
+                        " variables; this problem has " +
+                        std::to_string(nlp->structure().num_variables));
+    fs::create_directories(o.output);
+    const std::string traj_path = (fs::path(o.output) / "trajectory.csv").string();
+    const std::string summary_path = (fs::path(o.output) / "summary.json").string();
+    TrajectoryCsv traj(traj_path, s.problem->layout);
+    SummaryData summary;
+    summary.is_mpc = s.has_mpc;
+    writeFileAtomic(summary_path, summaryJson(summary));
+
+    g_solver = s.solver.get();
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+
+    const int nz = s.problem->layout.knotSize();
+    int exit_code = 0;
+    if (!s.has_mpc) {
+      SolveResult r = s.solver->solve(*nlp, nullptr);
+      const int N = nlp->numKnots();
+      std::vector<std::vector<double>> knots(N, std::vector<double>(nz));
+      std::vector<double> times(N);
+      if (!r.solution.x.empty()) {
+        for (int k = 0; k < N; ++k) {
+          nlp->knotVector(r.solution.x.data(), k, knots[k].data());
+          times[k] = nlp->knotTime(r.solution.x.data(), k);
+        }
+        traj.replace(times, knots);
+        auto v = nlp->maxViolation(r.solution.x.data());
+        summary.max_constraint_violation = v.value;
+        summary.worst_constraint = v.where;
+      }
+      summary.status = solveStatusName(r.status);
+      summary.objective = r.objective;
+      summary.solver_iterations = r.iterations;
+      summary.solve_time_s = r.solve_time_s;
+      summary.message = r.message;
+      writeFileAtomic(summary_path, summaryJson(summary));
+      if (!o.quiet)
+        std::cout << "status " << summary.status << ", objective " << std::setprecision(10)
+                  << r.objective << ", " << r.iterations << " iterations, " << std::setprecision(4)
+                  << r.solve_time_s << " s, max violation " << summary.max_constraint_violation
+                  << "\n";
+      if (!solveSucceeded(r.status)) {
+        std::cerr << "ocelot: solve failed (" << summary.status << "): " << r.message
+                  << "\n  worst constraint: " << summary.worst_constraint << " (violation "
+                  << summary.max_constraint_violation << ")\n";
+        exit_code = r.status == SolveStatus::Interrupted ? 130 : 1;
+      }
+    } else {
+      double total_time = 0;
+      int total_iters = 0;
+      auto observer = [&](const std::vector<std::vector<double>>& knots,
+                          const std::vector<double>& times, const MpcIterationRecord& rec,
+                          const MpcContext& ctx) {
+        traj.append(times, knots);
+        summary.mpc_iterations.push_back(rec);
+        total_time += rec.solve_time_s;
+        total_iters += rec.solver_iterations;
+        summary.solve_time_s = total_time;
+        summary.solver_iterations = total_iters;
+        summary.objective = rec.objective;
+        summary.status = "running";
+        summary.extra = ctx.published();
+        writeFileAtomic(summary_path, summaryJson(summary));
+        if (!o.quiet) {
+          std::ostringstream line;
+          line << "mpc " << std::setw(4) << rec.index << "  t " << std::fixed
+               << std::setprecision(2) << rec.t << " s  solve " << std::setprecision(3)
+               << rec.solve_time_s << " s  " << rec.solver_iterations << " it  "
+               << solveStatusName(rec.status) << (rec.used_fallback ? " (fallback)" : "");
+          for (const auto& h : s.hooks) {
+            const std::string p = h->progress();
+            if (!p.empty()) line << "  " << p;
+          }
+          std::cout << line.str() << std::endl;
+        }
+      };
+      MpcResult res = runMpc(*nlp, *s.solver, s.mpc, s.hooks, observer, &g_stop);
+      int failed = 0;
+      for (const auto& r : res.iterations)
+        if (!solveSucceeded(r.status)) ++failed;
+      summary.status =
+          res.interrupted ? "interrupted" : (failed == 0 ? "success" : "completed_with_failures");
+      summary.message = std::to_string(res.iterations.size()) + " MPC iterations, " +
+                        std::to_string(failed) + " failed";
+      writeFileAtomic(summary_path, summaryJson(summary));
+      if (res.interrupted) exit_code = 130;
+    }
+    g_solver = nullptr;
+    return exit_code;
+  } catch (const std::exception& e) {
+    return reportError(e);
+  }
+}
+
+}  // namespace ocelot::cli

@@ -1,0 +1,12 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace ocelot::cli {
+
+int cmdPlugins(const std::vector<std::string>& args);
+int cmdValidate(const std::vector<std::string>& args);
+int cmdRun(const std::vector<std::string>& args);
+int cmdCheck(const std::vector<std::string>& args);
+
+}  // namespace ocelot::cli

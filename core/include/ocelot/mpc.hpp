@@ -1,0 +1,77 @@
+#pragma once
+// Receding-horizon driver: solve, apply the first interval(s) as the new
+// initial state, shift, warm-start, repeat. Hooks update references and
+// weights between iterations.
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ocelot/problem.hpp"
+#include "ocelot/solver.hpp"
+
+namespace ocelot {
+
+struct MpcIterationRecord {
+  int index = 0;
+  double t = 0.0;  // simulated time at the start of the iteration
+  double solve_time_s = 0.0;
+  int solver_iterations = 0;
+  SolveStatus status = SolveStatus::Failed;
+  std::string message;
+  double objective = 0.0;
+  bool used_fallback = false;  // the solve failed; the shifted last good solution was applied
+};
+
+// What a hook sees after each iteration and may change before the next.
+class MpcContext {
+ public:
+  virtual ~MpcContext() = default;
+  virtual const OcpProblem& problem() const = 0;
+  virtual TranscribedNlp& nlp() = 0;
+  virtual const std::vector<double>& solution() const = 0;  // NLP primal of this iteration
+  virtual double time() const = 0;  // simulated time at the start of the next iteration
+  virtual int iteration() const = 0;
+  // Set a runtime parameter of a component: instance name, parameter name.
+  virtual void setParameter(const std::string& instance, const std::string& parameter,
+                            const std::vector<double>& value) = 0;
+  virtual std::vector<double> parameter(const std::string& instance,
+                                        const std::string& parameter) const = 0;
+  // Extra key/values that hooks publish into summary.json (e.g. "steps").
+  virtual void publish(const std::string& key, const std::string& json_value) = 0;
+  virtual std::vector<std::pair<std::string, std::string>> published() const = 0;
+};
+
+class MpcHook {
+ public:
+  virtual ~MpcHook() = default;
+  virtual void onStart(MpcContext& ctx) { (void)ctx; }
+  // After each solve, before shifting; ctx.solution() is the applied plan.
+  virtual void onIteration(MpcContext& ctx, const MpcIterationRecord& record) = 0;
+  virtual std::string progress() const { return ""; }  // shown in the progress line
+};
+
+struct MpcSettings {
+  double duration = 1.0;    // simulated seconds
+  int apply_intervals = 1;  // intervals applied per iteration
+  int max_iterations = -1;  // -1: duration / (apply_intervals * dt)
+};
+
+// Called after each iteration (after the hooks) with the executed knot vectors
+// (each a full knot vector z), their times, and the record.
+using MpcObserver = std::function<void(const std::vector<std::vector<double>>& knots,
+                                       const std::vector<double>& times,
+                                       const MpcIterationRecord& record, const MpcContext& ctx)>;
+
+struct MpcResult {
+  std::vector<MpcIterationRecord> iterations;
+  bool interrupted = false;
+};
+
+MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& settings,
+                 const std::vector<std::shared_ptr<MpcHook>>& hooks, const MpcObserver& observer,
+                 const std::atomic<bool>* stop_flag);
+
+}  // namespace ocelot

@@ -1,0 +1,65 @@
+#pragma once
+// NLP solver backends see only a SparseNlp.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ocelot/nlp.hpp"
+
+namespace ocelot {
+
+struct SolverCapabilities {
+  bool equality_constraints = true;
+  bool inequality_constraints = true;
+  bool variable_bounds = true;
+  bool uses_exact_hessian = true;  // with the current options
+  bool warm_start_multipliers = true;
+  int max_variables = -1;  // -1: no limit
+};
+
+// A primal-dual point, for warm starts and results.
+struct PrimalDual {
+  std::vector<double> x;
+  std::vector<double> lambda;   // constraint multipliers
+  std::vector<double> z_lower;  // bound multipliers
+  std::vector<double> z_upper;
+  bool hasMultipliers() const { return !lambda.empty(); }
+};
+
+enum class SolveStatus {
+  Success,
+  Acceptable,
+  Infeasible,
+  MaxIterations,
+  RestorationFailed,
+  EvaluationError,
+  Interrupted,
+  Failed,
+};
+const char* solveStatusName(SolveStatus status);
+inline bool solveSucceeded(SolveStatus s) {
+  return s == SolveStatus::Success || s == SolveStatus::Acceptable;
+}
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::Failed;
+  std::string message;
+  PrimalDual solution;
+  double objective = 0.0;
+  int iterations = 0;
+  double solve_time_s = 0.0;
+  double eval_time_s = 0.0;  // time spent in function evaluations
+};
+
+class NlpSolver {
+ public:
+  virtual ~NlpSolver() = default;
+  virtual SolverCapabilities capabilities() const = 0;
+  // `start` may be null (cold start from nlp.initialGuess) or carry a primal
+  // (and possibly dual) warm start.
+  virtual SolveResult solve(SparseNlp& nlp, const PrimalDual* start) = 0;
+  // Asks a running solve to stop at the next iteration (from a signal handler).
+  virtual void requestStop() = 0;
+};
+
+}  // namespace ocelot

@@ -1,0 +1,114 @@
+#include "ocelot/mpc.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "ocelot/error.hpp"
+
+namespace ocelot {
+
+namespace {
+
+class Context final : public MpcContext {
+ public:
+  explicit Context(TranscribedNlp& nlp) : nlp_(nlp) {}
+  const OcpProblem& problem() const override { return nlp_.problem(); }
+  TranscribedNlp& nlp() override { return nlp_; }
+  const std::vector<double>& solution() const override { return solution_; }
+  double time() const override { return time_; }
+  int iteration() const override { return iteration_; }
+  void setParameter(const std::string& instance, const std::string& parameter,
+                    const std::vector<double>& value) override {
+    nlp_.problem().component(instance).setRuntimeParameter(parameter, value);
+  }
+  std::vector<double> parameter(const std::string& instance,
+                                const std::string& parameter) const override {
+    return nlp_.problem().component(instance).runtimeParameter(parameter);
+  }
+  void publish(const std::string& key, const std::string& json_value) override {
+    published_[key] = json_value;
+  }
+  std::vector<std::pair<std::string, std::string>> published() const override {
+    return {published_.begin(), published_.end()};
+  }
+
+  TranscribedNlp& nlp_;
+  std::vector<double> solution_;
+  double time_ = 0.0;
+  int iteration_ = 0;
+  std::map<std::string, std::string> published_;
+};
+
+}  // namespace
+
+MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& settings,
+                 const std::vector<std::shared_ptr<MpcHook>>& hooks, const MpcObserver& observer,
+                 const std::atomic<bool>* stop_flag) {
+  const OcpProblem& problem = nlp.problem();
+  const double dt = problem.horizon.dt;
+  const int apply = settings.apply_intervals;
+  const int iterations = settings.max_iterations > 0
+                             ? settings.max_iterations
+                             : static_cast<int>(std::lround(settings.duration / (apply * dt)));
+  auto ctx = std::make_unique<Context>(nlp);
+  for (auto& h : hooks) h->onStart(*ctx);
+
+  MpcResult result;
+  PrimalDual warm;
+  bool have_warm = false;
+  const int nz = problem.layout.knotSize();
+  const int nx = problem.layout.numStates();
+  std::vector<std::vector<double>> executed(apply, std::vector<double>(nz));
+  std::vector<double> times(apply), x_next(nx), z(nz);
+
+  for (int it = 0; it < iterations; ++it) {
+    if (stop_flag && stop_flag->load()) {
+      result.interrupted = true;
+      break;
+    }
+    MpcIterationRecord rec;
+    rec.index = it;
+    rec.t = nlp.startTime();
+    const auto t0 = std::chrono::steady_clock::now();
+    SolveResult sol = solver.solve(nlp, have_warm ? &warm : nullptr);
+    rec.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rec.solver_iterations = sol.iterations;
+    rec.status = sol.status;
+    rec.message = sol.message;
+    rec.objective = sol.objective;
+    if (sol.status == SolveStatus::Interrupted) {
+      result.interrupted = true;
+      result.iterations.push_back(rec);
+      break;
+    }
+    // A failed solve does not end the run: continue on the shifted last good plan.
+    const PrimalDual* plan = &sol.solution;
+    if (!solveSucceeded(sol.status) && have_warm) {
+      plan = &warm;
+      rec.used_fallback = true;
+    }
+    if (plan->x.empty())
+      throw Error("MPC iteration " + std::to_string(it) + ": the solver returned no point");
+    for (int k = 0; k < apply; ++k) {
+      nlp.knotVector(plan->x.data(), k, executed[k].data());
+      times[k] = nlp.knotTime(plan->x.data(), k);
+    }
+    ctx->solution_ = plan->x;
+    ctx->iteration_ = it;
+    ctx->time_ = rec.t + apply * dt;
+    result.iterations.push_back(rec);
+    for (auto& h : hooks) h->onIteration(*ctx, rec);
+    if (observer) observer(executed, times, rec, *ctx);
+
+    nlp.knotVector(plan->x.data(), apply, z.data());
+    std::copy(z.begin(), z.begin() + nx, x_next.begin());
+    warm = nlp.shift(*plan, apply);
+    have_warm = true;
+    nlp.setStartTime(rec.t + apply * dt);
+    nlp.setInitialState(x_next.data());
+  }
+  return result;
+}
+
+}  // namespace ocelot
