@@ -320,8 +320,8 @@ Jet2<N> operator/(double a, const Jet2<N>& b) {
 
 // ---- Pattern arithmetic -----------------------------------------------------------
 namespace detail {
-template <int N>
-inline void outerOr(Pattern<N>& r, const std::bitset<N>& a, const std::bitset<N>& b) {
+template <int N, class Bits>
+inline void outerOr(Pattern<N>& r, const Bits& a, const Bits& b) {
   for (int i = 0; i < N; ++i) {
     if (a[i]) r.hess[i] |= b;
     if (b[i]) r.hess[i] |= a;

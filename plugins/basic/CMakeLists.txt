@@ -1,0 +1,1 @@
+ocelot_add_plugin(basic SOURCES basic.cpp)

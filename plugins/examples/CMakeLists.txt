@@ -1,0 +1,1 @@
+ocelot_add_plugin(examples SOURCES examples.cpp)

@@ -1,0 +1,1 @@
+ocelot_add_plugin(multiple_shooting SOURCES multiple_shooting.cpp)

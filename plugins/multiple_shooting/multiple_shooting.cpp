@@ -1,0 +1,701 @@
+// Direct multiple shooting with a fixed step: states and controls at every
+// knot, one integrator defect per interval, path constraints at the selected
+// knots, costs summed over the knots with the step as quadrature weight.
+//
+// NLP variables: [x_0 u_0 | x_1 u_1 | ... | x_N u_N | p]. Constraint rows:
+// the initial-state rows, then per knot k the defect of interval k-1 (k > 0)
+// followed by the path constraints at k. The Jacobian and the Hessian of the
+// Lagrangian are assembled from the plugins' sparse blocks through index maps
+// computed once; evaluation does not allocate.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "ocelot/bound_function.hpp"
+#include "ocelot/error.hpp"
+#include "ocelot/plugin.hpp"
+
+namespace ocelot {
+namespace {
+
+enum class Quadrature { Trapezoidal, LeftRectangle };
+
+// Assigns an index to each distinct lower-triangular (row, col) of the Hessian.
+class HessianIndex {
+ public:
+  int add(int r, int c) {
+    if (c > r) std::swap(r, c);
+    const long long key = (static_cast<long long>(r) << 32) | static_cast<unsigned>(c);
+    auto [it, inserted] = index_.emplace(key, static_cast<int>(rows.size()));
+    if (inserted) {
+      rows.push_back(r);
+      cols.push_back(c);
+    }
+    return it->second;
+  }
+  std::vector<int> rows, cols;
+
+ private:
+  std::unordered_map<long long, int> index_;
+};
+
+class MultipleShootingNlp final : public TranscribedNlp {
+ public:
+  MultipleShootingNlp(std::shared_ptr<const OcpProblem> problem, Quadrature quadrature,
+                      bool linear_extrapolation)
+      : problem_(std::move(problem)),
+        quadrature_(quadrature),
+        linear_extrapolation_(linear_extrapolation) {
+    const OcpProblem& P = *problem_;
+    const VariableLayout& L = P.layout;
+    nx_ = L.numStates();
+    nu_ = L.numControls();
+    np_ = L.numParameters();
+    N_ = P.horizon.intervals;
+    K_ = N_ + 1;
+    stride_ = nx_ + nu_;
+    n_ = K_ * stride_ + np_;
+    t0_ = P.horizon.start_time;
+    x0_hat_ = P.initial_state;
+    if (!P.horizon.final_time_variable.empty())
+      tf_index_ = knotToNlp(0, L.get(P.horizon.final_time_variable).offset);
+    buildVariables();
+    buildConstraints();
+    buildCosts();
+    structure_.hess_rows = hidx_.rows;
+    structure_.hess_cols = hidx_.cols;
+    hess_values_.assign(hidx_.rows.size(), 0.0);
+    z_.assign(L.knotSize(), 0.0);
+    w_.assign(P.integrator->intervalLayout().size(), 0.0);
+    g_work_.assign(structure_.num_constraints, 0.0);
+  }
+
+  // ---- SparseNlp -------------------------------------------------------------------------
+  const NlpStructure& structure() const override { return structure_; }
+
+  void bounds(double* xl, double* xu, double* gl, double* gu) const override {
+    std::copy(x_lower_.begin(), x_lower_.end(), xl);
+    std::copy(x_upper_.begin(), x_upper_.end(), xu);
+    std::copy(g_lower_.begin(), g_lower_.end(), gl);
+    std::copy(g_upper_.begin(), g_upper_.end(), gu);
+    // Initial-state rows follow the current initial state.
+    for (size_t r = 0; r < init_states_.size(); ++r) gl[r] = gu[r] = x0_hat_[init_states_[r]];
+  }
+
+  void initialGuess(double* x) const override { std::copy(guess_.begin(), guess_.end(), x); }
+  bool hasExactHessian() const override { return problem_->integrator->providesExactHessian(); }
+
+  bool objective(const double* x, double& f) override {
+    f = 0.0;
+    for (auto& c : costs_) {
+      for (int k = 0; k < K_; ++k) {
+        const double q = c.quad[k];
+        if (q == 0.0) continue;
+        gatherKnot(x, k, c.bound, c.data[k].z.data());
+        c.bound.function->evaluate(c.data[k].z.data(), ctx(k), c.data[k].data.get(),
+                                   c.data[k].out.data());
+        const double v = c.data[k].out[0];
+        if (!std::isfinite(v)) return fault("cost", c.owner, c.bound, k, 0);
+        f += (c.mayer ? q : q * step(x)) * weightAt(c, k) * v;
+      }
+    }
+    return true;
+  }
+
+  bool gradient(const double* x, double* grad) override {
+    std::fill(grad, grad + n_, 0.0);
+    const double h = step(x);
+    for (auto& c : costs_) {
+      const Sparsity& J = c.bound.function->jacobianSparsity();
+      for (int k = 0; k < K_; ++k) {
+        const double q = c.quad[k];
+        if (q == 0.0) continue;
+        auto& d = c.data[k];
+        gatherKnot(x, k, c.bound, d.z.data());
+        c.bound.function->jacobian(d.z.data(), ctx(k), d.data.get(), d.jac.data());
+        const double scale = c.mayer ? q * weightAt(c, k) : q * h * weightAt(c, k);
+        for (int e = 0; e < J.nnz(); ++e) {
+          if (!std::isfinite(d.jac[e])) return fault("cost gradient", c.owner, c.bound, k, 0);
+          grad[knotToNlp(k, c.bound.input_index[J.cols[e]])] += scale * d.jac[e];
+        }
+        if (tf_index_ >= 0 && !c.mayer) {
+          c.bound.function->evaluate(d.z.data(), ctx(k), d.data.get(), d.out.data());
+          grad[tf_index_] += q * weightAt(c, k) * d.out[0] / N_;
+        }
+      }
+    }
+    return true;
+  }
+
+  bool constraints(const double* x, double* g) override {
+    for (size_t r = 0; r < init_states_.size(); ++r) g[r] = x[init_states_[r]];
+    for (int k = 0; k < N_; ++k) {
+      auto& d = *interval_data_[k];
+      gatherInterval(x, k);
+      problem_->integrator->defect(w_.data(), ictx(k), d, g + defect_row_[k]);
+      for (int i = 0; i < nx_; ++i)
+        if (!std::isfinite(g[defect_row_[k] + i])) {
+          error_ = "integrator defect of interval " + std::to_string(k) + " is not finite at " +
+                   problem_->dynamics->rowName(i);
+          return false;
+        }
+    }
+    for (auto& c : cons_) {
+      for (size_t j = 0; j < c.knots.size(); ++j) {
+        const int k = c.knots[j];
+        auto& d = c.data[j];
+        gatherKnot(x, k, c.bound, d.z.data());
+        c.bound.function->evaluate(d.z.data(), ctx(k), d.data.get(), g + c.rows[j]);
+        for (int r = 0; r < c.m; ++r)
+          if (!std::isfinite(g[c.rows[j] + r])) return fault("constraint", c.owner, c.bound, k, r);
+      }
+    }
+    return true;
+  }
+
+  bool jacobian(const double* x, double* values) override {
+    double* v = values;
+    for (size_t r = 0; r < init_states_.size(); ++r) *v++ = 1.0;
+    const double inv_n = 1.0 / N_;
+    for (int k = 0; k < N_; ++k) {
+      gatherInterval(x, k);
+      problem_->integrator->defectJacobian(w_.data(), ictx(k), *interval_data_[k],
+                                           defect_jac_.data());
+      for (size_t e = 0; e < defect_jac_keep_.size(); ++e) {
+        const double val = defect_jac_[defect_jac_keep_[e]];
+        *v++ = defect_jac_is_h_[e] ? val * inv_n : val;
+      }
+    }
+    for (auto& c : cons_) {
+      const int nnz = c.bound.function->jacobianSparsity().nnz();
+      for (size_t j = 0; j < c.knots.size(); ++j) {
+        auto& d = c.data[j];
+        gatherKnot(x, c.knots[j], c.bound, d.z.data());
+        c.bound.function->jacobian(d.z.data(), ctx(c.knots[j]), d.data.get(), v);
+        for (int e = 0; e < nnz; ++e)
+          if (!std::isfinite(v[e]))
+            return fault("constraint Jacobian", c.owner, c.bound, c.knots[j], 0);
+        v += nnz;
+      }
+    }
+    return true;
+  }
+
+  bool hessian(const double* x, double obj_factor, const double* lambda, double* values) override {
+    std::fill(values, values + hidx_.rows.size(), 0.0);
+    const double h = step(x);
+    const double inv_n = 1.0 / N_;
+    // Defects.
+    for (int k = 0; k < N_; ++k) {
+      gatherInterval(x, k);
+      problem_->integrator->defectHessian(w_.data(), ictx(k), *interval_data_[k],
+                                          lambda + defect_row_[k], defect_hes_.data());
+      const auto& map = defect_hes_map_[k];
+      for (size_t e = 0; e < map.size(); ++e)
+        if (map[e] >= 0) values[map[e]] += defect_hes_[e] * defect_hes_scale_[e];
+    }
+    (void)inv_n;
+    // Path constraints.
+    for (auto& c : cons_) {
+      for (size_t j = 0; j < c.knots.size(); ++j) {
+        auto& d = c.data[j];
+        bool any = false;
+        for (int r = 0; r < c.m; ++r) any = any || lambda[c.rows[j] + r] != 0.0;
+        if (!any || c.hes_map[j].empty()) continue;
+        gatherKnot(x, c.knots[j], c.bound, d.z.data());
+        c.bound.function->hessian(d.z.data(), ctx(c.knots[j]), d.data.get(), lambda + c.rows[j],
+                                  d.hes.data());
+        const auto& map = c.hes_map[j];
+        for (size_t e = 0; e < map.size(); ++e) values[map[e]] += d.hes[e];
+      }
+    }
+    // Costs.
+    if (obj_factor != 0.0) {
+      for (auto& c : costs_) {
+        const Sparsity& J = c.bound.function->jacobianSparsity();
+        for (int k = 0; k < K_; ++k) {
+          const double q = c.quad[k];
+          if (q == 0.0) continue;
+          auto& d = c.data[k];
+          gatherKnot(x, k, c.bound, d.z.data());
+          const double scale = obj_factor * (c.mayer ? q : q * h) * weightAt(c, k);
+          if (!c.hes_map[k].empty()) {
+            d.weights[0] = scale;
+            c.bound.function->hessian(d.z.data(), ctx(k), d.data.get(), d.weights.data(),
+                                      d.hes.data());
+            const auto& map = c.hes_map[k];
+            for (size_t e = 0; e < map.size(); ++e) values[map[e]] += d.hes[e];
+          }
+          if (tf_index_ >= 0 && !c.mayer) {
+            // d^2/dT dz of q (T/N) w L(z): q w grad L / N.
+            c.bound.function->jacobian(d.z.data(), ctx(k), d.data.get(), d.jac.data());
+            const double s = obj_factor * q * weightAt(c, k) * inv_n;
+            for (int e = 0; e < J.nnz(); ++e) values[c.tf_map[k][e]] += s * d.jac[e];
+          }
+        }
+      }
+    }
+    for (size_t e = 0; e < hidx_.rows.size(); ++e)
+      if (!std::isfinite(values[e])) {
+        error_ = "Hessian entry " + variableName(hidx_.rows[e]) + " x " +
+                 variableName(hidx_.cols[e]) + " is not finite";
+        return false;
+      }
+    return true;
+  }
+
+  std::string variableName(int i) const override {
+    if (i >= K_ * stride_)
+      return "parameter " + problem_->layout.componentName(nx_ + nu_ + i - K_ * stride_);
+    return "knot " + std::to_string(i / stride_) + ", " +
+           problem_->layout.componentName(i % stride_);
+  }
+
+  std::string constraintName(int j) const override {
+    const RowInfo& r = row_info_.at(j);
+    switch (r.type) {
+      case RowInfo::Initial:
+        return "initial state " + problem_->layout.componentName(r.index);
+      case RowInfo::Defect:
+        return "integrator defect, interval " + std::to_string(r.knot) + " (knots " +
+               std::to_string(r.knot) + "-" + std::to_string(r.knot + 1) + "), " +
+               problem_->dynamics->rowName(r.index);
+      case RowInfo::Path: {
+        const ConstraintBlock& c = cons_[r.term];
+        return "plugin '" + c.owner + "' (" + c.bound.function->name() + "), knot " +
+               std::to_string(r.knot) + ", row '" + c.bound.function->outputName(r.index) + "'";
+      }
+    }
+    return "?";
+  }
+
+  const std::string& lastError() const override { return error_; }
+
+  // ---- TranscribedNlp ---------------------------------------------------------------------
+  const OcpProblem& problem() const override { return *problem_; }
+  int numKnots() const override { return K_; }
+
+  void knotVector(const double* x, int k, double* z) const override {
+    std::copy(x + k * stride_, x + (k + 1) * stride_, z);
+    std::copy(x + K_ * stride_, x + n_, z + stride_);
+  }
+
+  double knotTime(const double* x, int k) const override { return t0_ + k * step(x); }
+  void setStartTime(double t0) override { t0_ = t0; }
+  double startTime() const override { return t0_; }
+  void setInitialState(const double* x0) override {
+    std::copy(x0, x0 + nx_, x0_hat_.begin());
+    std::copy(x0, x0 + nx_, guess_.begin());
+  }
+  void setInitialGuess(const std::vector<double>& x) override {
+    if (static_cast<int>(x.size()) != n_) throw Error("initial guess has the wrong size");
+    guess_ = x;
+  }
+
+  PrimalDual shift(const PrimalDual& p, int s) const override {
+    PrimalDual out;
+    out.x.assign(n_, 0.0);
+    for (int k = 0; k < K_; ++k) {
+      const int src = k + s;
+      for (int i = 0; i < stride_; ++i) {
+        double v;
+        if (src <= N_) {
+          v = p.x[src * stride_ + i];
+        } else if (linear_extrapolation_ && N_ >= 1) {
+          const double last = p.x[N_ * stride_ + i], prev = p.x[(N_ - 1) * stride_ + i];
+          v = last + (src - N_) * (last - prev);
+        } else {
+          v = p.x[N_ * stride_ + i];
+        }
+        out.x[k * stride_ + i] = v;
+      }
+    }
+    std::copy(p.x.begin() + K_ * stride_, p.x.end(), out.x.begin() + K_ * stride_);
+    // Keep the extrapolated point inside the bounds.
+    for (int i = 0; i < n_; ++i) out.x[i] = std::min(std::max(out.x[i], x_lower_[i]), x_upper_[i]);
+    if (!p.hasMultipliers()) return out;
+    out.lambda.assign(structure_.num_constraints, 0.0);
+    for (int j = 0; j < structure_.num_constraints; ++j) {
+      const RowInfo& r = row_info_[j];
+      if (r.type == RowInfo::Initial) {
+        out.lambda[j] = p.lambda[j];
+        continue;
+      }
+      const auto& rows = slot_rows_.at(r.slot);
+      int src = r.knot + s;
+      while (src >= static_cast<int>(rows.size()) || rows[src] < 0) {
+        if (--src < r.knot) break;
+      }
+      out.lambda[j] = (src >= r.knot && src < static_cast<int>(rows.size()) && rows[src] >= 0)
+                          ? p.lambda[rows[src]]
+                          : p.lambda[j];
+    }
+    auto shiftBound = [&](const std::vector<double>& in, std::vector<double>& o) {
+      o.assign(n_, 0.0);
+      for (int k = 0; k < K_; ++k) {
+        const int src = std::min(k + s, N_);
+        for (int i = 0; i < stride_; ++i) o[k * stride_ + i] = in[src * stride_ + i];
+      }
+      std::copy(in.begin() + K_ * stride_, in.end(), o.begin() + K_ * stride_);
+    };
+    shiftBound(p.z_lower, out.z_lower);
+    shiftBound(p.z_upper, out.z_upper);
+    return out;
+  }
+
+  Violation maxViolation(const double* x) override {
+    Violation v;
+    for (int i = 0; i < n_; ++i) {
+      const double e = std::max(x_lower_[i] - x[i], x[i] - x_upper_[i]);
+      if (e > v.value) {
+        v.value = e;
+        v.where = "bound of " + variableName(i);
+      }
+    }
+    if (!constraints(x, g_work_.data())) {
+      v.value = INFINITY;
+      v.where = error_;
+      return v;
+    }
+    std::vector<double> gl(structure_.num_constraints), gu(structure_.num_constraints);
+    std::vector<double> xl(n_), xu(n_);
+    bounds(xl.data(), xu.data(), gl.data(), gu.data());
+    for (int j = 0; j < structure_.num_constraints; ++j) {
+      const double e = std::max(gl[j] - g_work_[j], g_work_[j] - gu[j]);
+      if (e > v.value) {
+        v.value = e;
+        v.where = constraintName(j);
+      }
+    }
+    return v;
+  }
+
+ private:
+  struct RowInfo {
+    enum Type { Initial, Defect, Path } type = Initial;
+    int knot = 0;
+    int index = 0;  // state index, or output row of the term
+    int term = 0;   // constraint block
+    int slot = 0;   // identifies "the same row at another knot" for shifting
+  };
+  struct ConstraintBlock {
+    std::string owner;
+    BoundFunction bound;
+    int m = 0;
+    std::vector<int> knots;
+    std::vector<int> rows;  // first row per selected knot
+    std::vector<BoundFunctionData> data;
+    std::vector<std::vector<int>> hes_map;
+  };
+  struct CostBlock {
+    std::string owner;
+    BoundFunction bound;
+    bool mayer = false;
+    WeightSchedule weight;
+    std::vector<double> quad;  // quadrature factor per knot
+    std::vector<BoundFunctionData> data;
+    std::vector<std::vector<int>> hes_map;
+    std::vector<std::vector<int>> tf_map;  // (T, input) Hessian entries, free final time
+  };
+
+  int knotToNlp(int k, int zi) const {
+    return zi < stride_ ? k * stride_ + zi : K_ * stride_ + (zi - stride_);
+  }
+  double step(const double* x) const {
+    return tf_index_ >= 0 ? x[tf_index_] / N_ : problem_->horizon.dt;
+  }
+  double stepGuess() const {
+    return tf_index_ >= 0 ? guess_[tf_index_] / N_ : problem_->horizon.dt;
+  }
+  const KnotContext& ctx(int k) {
+    KnotContext& c = ctx_[k];
+    const double h = problem_->horizon.dt;
+    c.t_rel = k * h;
+    c.t = t0_ + c.t_rel;
+    return c;
+  }
+  const IntervalContext& ictx(int k) {
+    IntervalContext& c = ictx_[k];
+    c.start = ctx(k);
+    c.end = ctx(k + 1);
+    return c;
+  }
+  double weightAt(const CostBlock& c, int k) const { return c.weight.at(k * problem_->horizon.dt); }
+
+  void gatherKnot(const double* x, int k, const BoundFunction& b, double* zl) {
+    for (size_t i = 0; i < b.input_index.size(); ++i) zl[i] = x[knotToNlp(k, b.input_index[i])];
+  }
+  void gatherInterval(const double* x, int k) {
+    // w = [x0 u0 x1 u1 p h]
+    std::copy(x + k * stride_, x + (k + 2) * stride_, w_.begin());
+    std::copy(x + K_ * stride_, x + n_, w_.begin() + 2 * stride_);
+    w_.back() = step(x);
+  }
+  bool fault(const char* what, const std::string& owner, const BoundFunction& b, int k, int row) {
+    error_ = std::string(what) + " of plugin '" + owner + "' (" + b.function->name() +
+             ") is not finite at knot " + std::to_string(k) + ", row '" +
+             b.function->outputName(row) + "'";
+    return false;
+  }
+
+  void buildVariables() {
+    const VariableLayout& L = problem_->layout;
+    x_lower_.assign(n_, -kInf);
+    x_upper_.assign(n_, kInf);
+    guess_.assign(n_, 0.0);
+    for (const auto& v : L.variables()) {
+      for (int k = 0; k < (v.spec.kind == VariableKind::Parameter ? 1 : K_); ++k) {
+        for (int i = 0; i < v.spec.size; ++i) {
+          const int idx = knotToNlp(k, v.offset + i);
+          if (!v.spec.lower.empty()) x_lower_[idx] = v.spec.lower[i];
+          if (!v.spec.upper.empty()) x_upper_[idx] = v.spec.upper[i];
+        }
+      }
+    }
+    for (int k = 0; k < K_; ++k) {
+      const auto& z = problem_->initial_guess[k];
+      for (int i = 0; i < stride_; ++i) guess_[k * stride_ + i] = z[i];
+    }
+    for (int i = 0; i < np_; ++i)
+      guess_[K_ * stride_ + i] = problem_->initial_guess[0][stride_ + i];
+    ctx_.resize(K_);
+    for (int k = 0; k < K_; ++k) {
+      ctx_[k].knot = k;
+      ctx_[k].num_knots = K_;
+      ctx_[k].horizon = N_ * problem_->horizon.dt;
+    }
+    ictx_.resize(N_);
+  }
+
+  void addRow(RowInfo info, double lo, double hi) {
+    row_info_.push_back(info);
+    g_lower_.push_back(lo);
+    g_upper_.push_back(hi);
+  }
+
+  void buildConstraints() {
+    const OcpProblem& P = *problem_;
+    Integrator& integ = *P.integrator;
+    const IntervalLayout& IL = integ.intervalLayout();
+    if (IL.nx != nx_ || IL.nu != nu_ || IL.np != np_)
+      throw Error("integrator interval layout does not match the problem");
+    auto& jr = structure_.jac_rows;
+    auto& jc = structure_.jac_cols;
+    int slot = 0;
+    // Initial state.
+    for (int i = 0; i < nx_; ++i) {
+      if (!P.initial_state_fixed[i]) continue;
+      RowInfo r;
+      r.type = RowInfo::Initial;
+      r.index = i;
+      r.slot = -1;
+      jr.push_back(static_cast<int>(row_info_.size()));
+      jc.push_back(i);
+      init_states_.push_back(i);
+      addRow(r, x0_hat_[i], x0_hat_[i]);
+    }
+    // Integrator entries: keep those not on the h column unless the final time is free.
+    const Sparsity& DJ = integ.defectJacobianSparsity();
+    for (int e = 0; e < DJ.nnz(); ++e) {
+      const bool on_h = DJ.cols[e] == IL.h();
+      if (on_h && tf_index_ < 0) continue;
+      defect_jac_keep_.push_back(e);
+      defect_jac_is_h_.push_back(on_h);
+    }
+    defect_jac_.assign(DJ.nnz(), 0.0);
+    auto wToNlp = [&](int k, int c) -> int {
+      if (c < IL.x1()) return k * stride_ + c;                   // x0, u0
+      if (c < IL.p()) return (k + 1) * stride_ + (c - IL.x1());  // x1, u1
+      if (c < IL.h()) return K_ * stride_ + (c - IL.p());        // p
+      return tf_index_;                                          // h = T / N
+    };
+    const int defect_slot = slot;
+    slot += nx_;
+    // Path constraint blocks.
+    for (size_t t = 0; t < P.constraints.size(); ++t) {
+      ConstraintBlock b;
+      b.owner = P.constraints[t].owner;
+      b.bound = BoundFunction::bind(P.constraints[t].term.function, P.layout, b.owner);
+      b.m = b.bound.function->outputSize();
+      cons_.push_back(std::move(b));
+    }
+    std::vector<int> cons_slot(cons_.size());
+    for (size_t t = 0; t < cons_.size(); ++t) {
+      cons_slot[t] = slot;
+      slot += cons_[t].m;
+    }
+    slot_rows_.assign(slot, std::vector<int>(K_, -1));
+    defect_row_.assign(N_, 0);
+    interval_data_.clear();
+    for (int k = 0; k < K_; ++k) {
+      if (k > 0) {
+        const int iv = k - 1;
+        defect_row_[iv] = static_cast<int>(row_info_.size());
+        for (int e : defect_jac_keep_) {
+          jr.push_back(defect_row_[iv] + DJ.rows[e]);
+          jc.push_back(wToNlp(iv, DJ.cols[e]));
+        }
+        for (int i = 0; i < nx_; ++i) {
+          RowInfo r;
+          r.type = RowInfo::Defect;
+          r.knot = iv;
+          r.index = i;
+          r.slot = defect_slot + i;
+          slot_rows_[r.slot][iv] = static_cast<int>(row_info_.size());
+          addRow(r, 0.0, 0.0);
+        }
+        interval_data_.push_back(integ.createData());
+      }
+      for (size_t t = 0; t < cons_.size(); ++t) {
+        ConstraintBlock& b = cons_[t];
+        const ConstraintTerm& term = P.constraints[t].term;
+        if (!term.knots.contains(k, K_)) continue;
+        b.knots.push_back(k);
+        b.rows.push_back(static_cast<int>(row_info_.size()));
+        const Sparsity& J = b.bound.function->jacobianSparsity();
+        for (int e = 0; e < J.nnz(); ++e) {
+          jr.push_back(b.rows.back() + J.rows[e]);
+          jc.push_back(knotToNlp(k, b.bound.input_index[J.cols[e]]));
+        }
+        for (int r = 0; r < b.m; ++r) {
+          RowInfo info;
+          info.type = RowInfo::Path;
+          info.knot = k;
+          info.index = r;
+          info.term = static_cast<int>(t);
+          info.slot = cons_slot[t] + r;
+          slot_rows_[info.slot][k] = static_cast<int>(row_info_.size());
+          addRow(info, term.lower[r], term.upper[r]);
+        }
+        b.data.emplace_back(b.bound);
+      }
+    }
+    structure_.num_variables = n_;
+    structure_.num_constraints = static_cast<int>(row_info_.size());
+    // Hessian maps: defects per interval, constraints per knot.
+    const Sparsity& DH = integ.providesExactHessian() ? integ.defectHessianSparsity() : empty_;
+    defect_hes_.assign(DH.nnz(), 0.0);
+    defect_hes_scale_.assign(DH.nnz(), 1.0);
+    defect_hes_map_.assign(N_, std::vector<int>(DH.nnz(), -1));
+    for (int k = 0; k < N_; ++k)
+      for (int e = 0; e < DH.nnz(); ++e) {
+        const bool rh = DH.rows[e] == IL.h(), ch = DH.cols[e] == IL.h();
+        if ((rh || ch) && tf_index_ < 0) continue;
+        defect_hes_scale_[e] = (rh ? 1.0 / N_ : 1.0) * (ch ? 1.0 / N_ : 1.0);
+        defect_hes_map_[k][e] = hidx_.add(wToNlp(k, DH.rows[e]), wToNlp(k, DH.cols[e]));
+      }
+    for (auto& b : cons_) {
+      const Sparsity& H = b.bound.function->hessianSparsity();
+      for (int k : b.knots) {
+        std::vector<int> map(H.nnz());
+        for (int e = 0; e < H.nnz(); ++e)
+          map[e] = hidx_.add(knotToNlp(k, b.bound.input_index[H.rows[e]]),
+                             knotToNlp(k, b.bound.input_index[H.cols[e]]));
+        b.hes_map.push_back(std::move(map));
+      }
+    }
+  }
+
+  void buildCosts() {
+    const OcpProblem& P = *problem_;
+    for (const auto& owned : P.costs) {
+      CostBlock c;
+      c.owner = owned.owner;
+      c.bound = BoundFunction::bind(owned.term.function, P.layout, c.owner);
+      c.mayer = owned.term.type == CostTerm::Type::Mayer;
+      c.weight = owned.term.weight;
+      c.quad.assign(K_, 0.0);
+      for (int k = 0; k < K_; ++k) {
+        if (c.mayer) {
+          c.quad[k] = k == N_ ? 1.0 : 0.0;
+        } else if (quadrature_ == Quadrature::Trapezoidal) {
+          c.quad[k] = (k == 0 || k == N_) ? 0.5 : 1.0;
+        } else {
+          c.quad[k] = k < N_ ? 1.0 : 0.0;
+        }
+      }
+      const Sparsity& H = c.bound.function->hessianSparsity();
+      const Sparsity& J = c.bound.function->jacobianSparsity();
+      c.hes_map.resize(K_);
+      c.tf_map.resize(K_);
+      for (int k = 0; k < K_; ++k) {
+        c.data.emplace_back(c.bound);
+        if (c.quad[k] == 0.0) continue;
+        for (int e = 0; e < H.nnz(); ++e)
+          c.hes_map[k].push_back(hidx_.add(knotToNlp(k, c.bound.input_index[H.rows[e]]),
+                                           knotToNlp(k, c.bound.input_index[H.cols[e]])));
+        if (tf_index_ >= 0 && !c.mayer)
+          for (int e = 0; e < J.nnz(); ++e)
+            c.tf_map[k].push_back(
+                hidx_.add(tf_index_, knotToNlp(k, c.bound.input_index[J.cols[e]])));
+      }
+      costs_.push_back(std::move(c));
+    }
+  }
+
+  std::shared_ptr<const OcpProblem> problem_;
+  Quadrature quadrature_;
+  bool linear_extrapolation_;
+  int nx_ = 0, nu_ = 0, np_ = 0, N_ = 0, K_ = 0, stride_ = 0, n_ = 0;
+  int tf_index_ = -1;
+  double t0_ = 0.0;
+  std::vector<double> x0_hat_;
+  std::vector<int> init_states_;
+  NlpStructure structure_;
+  std::vector<double> x_lower_, x_upper_, g_lower_, g_upper_, guess_;
+  std::vector<RowInfo> row_info_;
+  std::vector<std::vector<int>> slot_rows_;
+  std::vector<int> defect_row_;
+  std::vector<std::unique_ptr<IntegratorData>> interval_data_;
+  std::vector<int> defect_jac_keep_;
+  std::vector<char> defect_jac_is_h_;
+  std::vector<double> defect_jac_, defect_hes_, defect_hes_scale_;
+  std::vector<std::vector<int>> defect_hes_map_;
+  std::vector<ConstraintBlock> cons_;
+  std::vector<CostBlock> costs_;
+  HessianIndex hidx_;
+  std::vector<double> hess_values_, z_, w_, g_work_;
+  std::vector<KnotContext> ctx_;
+  std::vector<IntervalContext> ictx_;
+  Sparsity empty_;
+  std::string error_;
+};
+
+class MultipleShooting final : public Transcription {
+ public:
+  MultipleShooting(Quadrature q, bool linear) : quadrature_(q), linear_(linear) {}
+  std::unique_ptr<TranscribedNlp> transcribe(std::shared_ptr<const OcpProblem> problem) override {
+    return std::make_unique<MultipleShootingNlp>(std::move(problem), quadrature_, linear_);
+  }
+
+ private:
+  Quadrature quadrature_;
+  bool linear_;
+};
+
+}  // namespace
+}  // namespace ocelot
+
+OCELOT_PLUGIN(registrar) {
+  using namespace ocelot;
+  Schema schema;
+  schema
+      .withDefault("quadrature", ParamType::String, "trapezoidal",
+                   "How Lagrange costs are summed over the knots: trapezoidal (h/2 at both "
+                   "ends, h inside) or left_rectangle (h at knots 0..N-1)")
+      .choices({"trapezoidal", "left_rectangle"})
+      .withDefault("shift_extrapolation", ParamType::String, "hold",
+                   "How a warm-start shift fills the last knots: hold (repeat the last knot) or "
+                   "linear (extrapolate the last interval)")
+      .choices({"hold", "linear"});
+  registrar.addTranscription(
+      "multiple_shooting",
+      "Direct multiple shooting with a fixed step; sparse Jacobian and exact Lagrangian Hessian",
+      schema, [](const BuildContext&, const Params& p) {
+        return std::make_shared<MultipleShooting>(p.getString("quadrature") == "trapezoidal"
+                                                      ? Quadrature::Trapezoidal
+                                                      : Quadrature::LeftRectangle,
+                                                  p.getString("shift_extrapolation") == "linear");
+      });
+}
