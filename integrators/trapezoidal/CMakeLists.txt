@@ -1,0 +1,1 @@
+ocelot_add_plugin(trapezoidal SOURCES trapezoidal.cpp LIBRARIES ocelot_integrator_common)
