@@ -1,0 +1,7 @@
+pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+if(NOT IPOPT_FOUND)
+  message(STATUS "ocelot: Ipopt not found (pkg-config ipopt): the ipopt solver plugin is skipped")
+  return()
+endif()
+ocelot_add_plugin(ipopt SOURCES ipopt_solver.cpp LIBRARIES PkgConfig::IPOPT)
+target_include_directories(ocelot_ipopt PRIVATE ${PROJECT_SOURCE_DIR}/solvers)

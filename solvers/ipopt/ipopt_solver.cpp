@@ -1,0 +1,543 @@
+// The `ipopt` solver plugin: Debian's Ipopt 3.11 (MUMPS) behind an Ipopt::TNLP
+// that forwards to a SparseNlp.
+//
+// - Every Ipopt option can be given under `options`; each value is converted to
+//   the type Ipopt registered for that option and checked against its range or
+//   its valid strings when the solver is built, so a typo fails at config time
+//   with "did you mean ...", never in the middle of a run.
+// - The adapter forwards Ipopt's arrays straight to the SparseNlp (Ipopt's Index
+//   is int and Number is double, as in SparseNlp), so the iteration loop does
+//   not allocate; the only buffers (result vectors, error text) are sized before
+//   Ipopt starts.
+// - Multipliers follow Ipopt's convention: grad f + J^T lambda - z_L + z_U = 0,
+//   with z_L, z_U >= 0.
+#include <IpIpoptApplication.hpp>
+#include <IpRegOptions.hpp>
+#include <IpTNLP.hpp>
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/solver_support.hpp"
+#include "ocelot/error.hpp"
+#include "ocelot/params.hpp"
+#include "ocelot/plugin.hpp"
+
+namespace ocelot {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+// ---- option handling ----------------------------------------------------------
+
+std::string describeOption(const Ipopt::RegisteredOption& opt) {
+  switch (opt.Type()) {
+    case Ipopt::OT_Integer: {
+      std::string d = "an integer";
+      if (opt.HasLower()) d += " >= " + std::to_string(opt.LowerInteger());
+      if (opt.HasUpper())
+        d += (opt.HasLower() ? " and <= " : " <= ") + std::to_string(opt.UpperInteger());
+      return d;
+    }
+    case Ipopt::OT_Number: {
+      std::string d = "a number";
+      if (opt.HasLower())
+        d += (opt.LowerStrict() ? " > " : " >= ") + solvers::formatNumber(opt.LowerNumber());
+      if (opt.HasUpper())
+        d += std::string(opt.HasLower() ? " and" : "") + (opt.UpperStrict() ? " < " : " <= ") +
+             solvers::formatNumber(opt.UpperNumber());
+      return d;
+    }
+    case Ipopt::OT_String: {
+      std::string d;
+      for (const auto& entry : opt.GetValidStrings()) {
+        if (entry.value_ == "*") return "any string";
+        d += (d.empty() ? "" : ", ") + entry.value_;
+      }
+      return "one of: " + d;
+    }
+    default:
+      return "of unknown type";
+  }
+}
+
+bool parseInteger(const std::string& text, Index& value) {
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE || v < std::numeric_limits<Index>::min() ||
+      v > std::numeric_limits<Index>::max())
+    return false;
+  value = static_cast<Index>(v);
+  return true;
+}
+
+bool parseNumber(const std::string& text, Number& value) {
+  std::string t = text;
+  // YAML spellings of infinity.
+  if (t == ".inf" || t == "+.inf" || t == ".Inf" || t == "+.Inf") t = "inf";
+  if (t == "-.inf" || t == "-.Inf") t = "-inf";
+  errno = 0;
+  char* end = nullptr;
+  value = std::strtod(t.c_str(), &end);
+  return !t.empty() && *end == '\0' && errno != ERANGE && !std::isnan(value);
+}
+
+std::vector<std::string> registeredOptionNames(const Ipopt::RegisteredOptions& reg) {
+  std::vector<std::string> names;
+  for (const auto& entry : reg.RegisteredOptionsList()) names.push_back(entry.first);
+  return names;
+}
+
+// Sets every entry of the `options` map on the application, typed as Ipopt
+// registered it. Throws ConfigError naming the key.
+void applyOptions(Ipopt::IpoptApplication& app, const Params& params) {
+  const YAML::Node options = params.node("options");
+  if (!options || options.IsNull()) return;
+  if (!options.IsMap())
+    params.fail("options",
+                "expected a mapping from Ipopt option names to values, e.g. "
+                "{max_iter: 200, tol: 1e-6, mu_strategy: adaptive}");
+  // Errors point at the `options` key: Params keeps no locations for nested keys.
+  Ipopt::SmartPtr<Ipopt::RegisteredOptions> reg = app.RegOptions();
+  for (const auto& item : options) {
+    const std::string name = item.first.as<std::string>();
+    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt = reg->GetOption(name);
+    if (Ipopt::IsNull(opt)) {
+      const std::string close = closestMatch(name, registeredOptionNames(*reg));
+      params.fail("options", "unknown Ipopt option '" + name + "'" +
+                                 (close.empty() ? "" : "; did you mean '" + close + "'?") +
+                                 " (Ipopt 3.11 registers " +
+                                 std::to_string(reg->RegisteredOptionsList().size()) + " options)");
+    }
+    if (!item.second.IsScalar())
+      params.fail("options", "Ipopt option '" + name + "' takes " + describeOption(*opt) +
+                                 ", not a list or mapping");
+    const std::string text = item.second.Scalar();
+    const auto wrong = [&]() {
+      params.fail("options", "Ipopt option '" + name + "' takes " + describeOption(*opt) +
+                                 ", got '" + text + "'");
+    };
+    bool ok = false;
+    switch (opt->Type()) {
+      case Ipopt::OT_Integer: {
+        Index v = 0;
+        if (!parseInteger(text, v) || !opt->IsValidIntegerSetting(v)) wrong();
+        ok = app.Options()->SetIntegerValue(name, v);
+        break;
+      }
+      case Ipopt::OT_Number: {
+        Number v = 0.0;
+        if (!parseNumber(text, v) || !opt->IsValidNumberSetting(v)) wrong();
+        ok = app.Options()->SetNumericValue(name, v);
+        break;
+      }
+      case Ipopt::OT_String:
+        if (!opt->IsValidStringSetting(text)) wrong();
+        ok = app.Options()->SetStringValue(name, text);
+        break;
+      default:
+        break;
+    }
+    if (!ok) params.fail("options", "Ipopt refused option '" + name + "' = '" + text + "'");
+  }
+}
+
+bool userSetOption(const Params& params, const std::string& name) {
+  const YAML::Node options = params.node("options");
+  return options && options.IsMap() && options[name];
+}
+
+// ---- the TNLP -----------------------------------------------------------------------
+
+class NlpAdapter final : public Ipopt::TNLP {
+ public:
+  // Called before each solve, outside Ipopt's loop: binds the NLP and the
+  // result whose vectors were sized by the caller.
+  void bind(SparseNlp& nlp, const PrimalDual* start, bool warm_duals, bool exact_hessian,
+            const solvers::StopFlag& stop, SolveResult& result) {
+    nlp_ = &nlp;
+    start_ = start;
+    warm_duals_ = warm_duals;
+    exact_hessian_ = exact_hessian;
+    stop_ = &stop;
+    result_ = &result;
+    eval_time_s_ = 0.0;
+    iterations_ = 0;
+    eval_failures_ = 0;
+    exception_ = false;
+    finalized_ = false;
+    last_error_.clear();
+    last_error_.reserve(512);
+  }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    const NlpStructure& s = nlp_->structure();
+    n = s.num_variables;
+    m = s.num_constraints;
+    nnz_jac_g = static_cast<Index>(s.jac_rows.size());
+    nnz_h_lag = exact_hessian_ ? static_cast<Index>(s.hess_rows.size()) : 0;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
+    return guarded([&] {
+      nlp_->bounds(x_l, x_u, g_l, g_u);
+      return true;
+    });
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (init_x) {
+      if (start_ && !start_->x.empty()) {
+        std::copy_n(start_->x.data(), n, x);
+      } else if (!guarded([&] {
+                   nlp_->initialGuess(x);
+                   return true;
+                 })) {
+        return false;
+      }
+    }
+    if (init_z) {
+      if (!warm_duals_) return false;
+      copyOrZero(start_->z_lower, n, z_L);
+      copyOrZero(start_->z_upper, n, z_U);
+    }
+    if (init_lambda) {
+      if (!warm_duals_) return false;
+      copyOrZero(start_->lambda, m, lambda);
+    }
+    return true;
+  }
+
+  bool eval_f(Index, const Number* x, bool, Number& obj_value) override {
+    return guarded([&] { return nlp_->objective(x, obj_value); });
+  }
+  bool eval_grad_f(Index, const Number* x, bool, Number* grad_f) override {
+    return guarded([&] { return nlp_->gradient(x, grad_f); });
+  }
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    return guarded([&] { return nlp_->constraints(x, g); });
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* iRow, Index* jCol,
+                  Number* values) override {
+    if (!values) {
+      const NlpStructure& s = nlp_->structure();
+      std::copy(s.jac_rows.begin(), s.jac_rows.end(), iRow);
+      std::copy(s.jac_cols.begin(), s.jac_cols.end(), jCol);
+      return true;
+    }
+    return guarded([&] { return nlp_->jacobian(x, values); });
+  }
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool,
+              Index, Index* iRow, Index* jCol, Number* values) override {
+    if (!exact_hessian_) return false;  // never asked for with a limited-memory Hessian
+    if (!values) {
+      const NlpStructure& s = nlp_->structure();
+      std::copy(s.hess_rows.begin(), s.hess_rows.end(), iRow);
+      std::copy(s.hess_cols.begin(), s.hess_cols.end(), jCol);
+      return true;
+    }
+    return guarded([&] { return nlp_->hessian(x, obj_factor, lambda, values); });
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
+                         const Number* z_U, Index m, const Number*, const Number* lambda,
+                         Number obj_value, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    PrimalDual& s = result_->solution;
+    std::copy_n(x, n, s.x.data());
+    std::copy_n(z_L, n, s.z_lower.data());
+    std::copy_n(z_U, n, s.z_upper.data());
+    std::copy_n(lambda, m, s.lambda.data());
+    result_->objective = obj_value;
+    finalized_ = true;
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    return !(exception_ || stop_->requested());
+  }
+
+  double evalTime() const { return eval_time_s_; }
+  int iterations() const { return iterations_; }
+  int evalFailures() const { return eval_failures_; }
+  bool exceptionThrown() const { return exception_; }
+  bool finalized() const { return finalized_; }
+  const std::string& lastError() const { return last_error_; }
+
+ private:
+  static void copyOrZero(const std::vector<double>& v, Index size, Number* out) {
+    if (static_cast<Index>(v.size()) == size)
+      std::copy_n(v.data(), size, out);
+    else
+      std::fill_n(out, size, 0.0);
+  }
+
+  // Times the evaluation, records a failure with the NLP's explanation, and
+  // keeps exceptions from unwinding through Ipopt.
+  template <class F>
+  bool guarded(F&& evaluate) {
+    solvers::ScopedTimer timer(eval_time_s_);
+    try {
+      if (evaluate()) return true;
+      ++eval_failures_;
+      last_error_ = nlp_->lastError();
+    } catch (const std::exception& e) {
+      ++eval_failures_;
+      exception_ = true;
+      last_error_ = e.what();
+    }
+    return false;
+  }
+
+  SparseNlp* nlp_ = nullptr;
+  const PrimalDual* start_ = nullptr;
+  bool warm_duals_ = false;
+  bool exact_hessian_ = true;
+  const solvers::StopFlag* stop_ = nullptr;
+  SolveResult* result_ = nullptr;
+  double eval_time_s_ = 0.0;
+  int iterations_ = 0;
+  int eval_failures_ = 0;
+  bool exception_ = false;
+  bool finalized_ = false;
+  std::string last_error_;
+};
+
+// ---- status mapping -----------------------------------------------------------------
+
+struct StatusInfo {
+  SolveStatus status;
+  const char* text;
+};
+
+StatusInfo mapStatus(Ipopt::ApplicationReturnStatus s) {
+  using namespace Ipopt;
+  switch (s) {
+    case Solve_Succeeded:
+      return {SolveStatus::Success, "Optimal Solution Found"};
+    case Solved_To_Acceptable_Level:
+      return {SolveStatus::Acceptable, "Solved To Acceptable Level"};
+    case Feasible_Point_Found:
+      return {SolveStatus::Acceptable, "Feasible Point Found"};
+    case Infeasible_Problem_Detected:
+      return {SolveStatus::Infeasible, "Converged to a point of local infeasibility"};
+    case Search_Direction_Becomes_Too_Small:
+      return {SolveStatus::Failed, "Search Direction Becomes Too Small"};
+    case Diverging_Iterates:
+      return {SolveStatus::Failed, "Iterates diverging (problem may be unbounded)"};
+    case User_Requested_Stop:
+      return {SolveStatus::Interrupted, "Stopping optimization at current point as requested"};
+    case Maximum_Iterations_Exceeded:
+      return {SolveStatus::MaxIterations, "Maximum Number of Iterations Exceeded"};
+    case Maximum_CpuTime_Exceeded:
+      return {SolveStatus::MaxIterations, "Maximum CPU time exceeded"};
+    case Restoration_Failed:
+      return {SolveStatus::RestorationFailed, "Restoration Phase Failed"};
+    case Error_In_Step_Computation:
+      return {SolveStatus::Failed, "Error in step computation (regularization becomes too large)"};
+    case Not_Enough_Degrees_Of_Freedom:
+      return {SolveStatus::Failed,
+              "Problem has too few degrees of freedom (more equality constraints than "
+              "free variables)"};
+    case Invalid_Problem_Definition:
+      return {SolveStatus::Failed, "Invalid problem definition (e.g. lower bound above upper)"};
+    case Invalid_Option:
+      return {SolveStatus::Failed,
+              "Invalid option (e.g. a linear solver other than MUMPS: only MUMPS is available "
+              "in this Ipopt build)"};
+    case Invalid_Number_Detected:
+      return {SolveStatus::EvaluationError,
+              "Invalid number (NaN or Inf) in NLP function or "
+              "derivative"};
+    case Insufficient_Memory:
+      return {SolveStatus::Failed, "Not enough memory"};
+    case Unrecoverable_Exception:
+    case NonIpopt_Exception_Thrown:
+    case Internal_Error:
+    default:
+      return {SolveStatus::Failed, "Ipopt internal error or unrecoverable exception"};
+  }
+}
+
+// ---- the solver -----------------------------------------------------------------------
+
+class IpoptSolver final : public NlpSolver {
+ public:
+  explicit IpoptSolver(const Params& params) : context_(params.context()) {
+    app_ = new Ipopt::IpoptApplication();
+    Ipopt::OptionsList& o = *app_->Options();
+    o.SetIntegerValue("print_level", params.getInt("print_level"));
+    o.SetStringValue("hessian_approximation", params.getString("hessian"));
+    o.SetStringValue("sb", "yes");             // no banner
+    o.SetStringValue("option_file_name", "");  // never read ./ipopt.opt behind the config's back
+    applyOptions(*app_, params);               // `options` override the keys above
+    std::string hessian;
+    o.GetStringValue("hessian_approximation", hessian, "");
+    exact_hessian_ = hessian == "exact";
+    std::string warm;
+    allow_warm_start_ = !(userSetOption(params, "warm_start_init_point") &&
+                          o.GetStringValue("warm_start_init_point", warm, "") && warm == "no");
+    const Ipopt::ApplicationReturnStatus init = app_->Initialize();
+    if (init != Ipopt::Solve_Succeeded)
+      params.fail("options", "Ipopt could not be initialised with these options (status " +
+                                 std::to_string(static_cast<int>(init)) + ")");
+    adapter_ = new NlpAdapter();
+  }
+
+  SolverCapabilities capabilities() const override {
+    SolverCapabilities c;
+    c.uses_exact_hessian = exact_hessian_;
+    c.warm_start_multipliers = allow_warm_start_;
+    return c;
+  }
+
+  SolveResult solve(SparseNlp& nlp, const PrimalDual* start) override {
+    stop_.clear();
+    const auto t0 = std::chrono::steady_clock::now();
+    SolveResult result;
+    const NlpStructure& s = nlp.structure();
+    const size_t n = static_cast<size_t>(s.num_variables);
+    const size_t m = static_cast<size_t>(s.num_constraints);
+    const std::string problem = checkProblem(nlp, start);
+    if (!problem.empty()) {
+      result.status = SolveStatus::Failed;
+      result.message = problem;
+      return result;
+    }
+    const bool warm =
+        allow_warm_start_ && start &&
+        (start->hasMultipliers() || !start->z_lower.empty() || !start->z_upper.empty());
+    app_->Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+
+    result.solution.x.assign(n, 0.0);
+    result.solution.lambda.assign(m, 0.0);
+    result.solution.z_lower.assign(n, 0.0);
+    result.solution.z_upper.assign(n, 0.0);
+    adapter_->bind(nlp, start, warm, exact_hessian_, stop_, result);
+
+    Ipopt::ApplicationReturnStatus status;
+    try {
+      status = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(adapter_)));
+    } catch (const std::exception& e) {
+      status = Ipopt::NonIpopt_Exception_Thrown;
+      result.message = std::string("exception: ") + e.what();
+    }
+    result.solve_time_s = solvers::secondsSince(t0);
+    result.eval_time_s = adapter_->evalTime();
+    result.iterations = adapter_->iterations();
+    describeOutcome(status, nlp, start, result);
+    return result;
+  }
+
+  void requestStop() override { stop_.request(); }
+
+ private:
+  // Empty when the NLP and the start are usable; otherwise the reason.
+  std::string checkProblem(const SparseNlp& nlp, const PrimalDual* start) const {
+    const NlpStructure& s = nlp.structure();
+    const size_t n = static_cast<size_t>(s.num_variables);
+    const size_t m = static_cast<size_t>(s.num_constraints);
+    if (s.jac_rows.size() != s.jac_cols.size() || s.hess_rows.size() != s.hess_cols.size())
+      return "ipopt: the NLP's sparsity patterns have rows and columns of different lengths";
+    if (exact_hessian_ && !nlp.hasExactHessian())
+      return "ipopt: hessian is 'exact' but this NLP provides no exact Hessian; set the solver's "
+             "`hessian: limited-memory`";
+    if (!start) return "";
+    const auto bad = [](const char* what, size_t got, size_t expected) {
+      return "ipopt: warm start " + std::string(what) + " has " + std::to_string(got) +
+             " entries, expected " + std::to_string(expected) + " (or none)";
+    };
+    if (!start->x.empty() && start->x.size() != n) return bad("x", start->x.size(), n);
+    if (!start->lambda.empty() && start->lambda.size() != m)
+      return bad("lambda", start->lambda.size(), m);
+    if (!start->z_lower.empty() && start->z_lower.size() != n)
+      return bad("z_lower", start->z_lower.size(), n);
+    if (!start->z_upper.empty() && start->z_upper.size() != n)
+      return bad("z_upper", start->z_upper.size(), n);
+    return "";
+  }
+
+  void describeOutcome(Ipopt::ApplicationReturnStatus status, SparseNlp& nlp,
+                       const PrimalDual* start, SolveResult& result) const {
+    const StatusInfo info = mapStatus(status);
+    result.status = info.status;
+    std::string msg = std::string("Ipopt: ") + info.text;
+    if (!result.message.empty()) msg += "; " + result.message;
+    const bool failed = !solveSucceeded(info.status) && info.status != SolveStatus::MaxIterations;
+    if (adapter_->exceptionThrown()) {
+      result.status = SolveStatus::EvaluationError;
+      msg = "Ipopt stopped: the NLP threw during evaluation: " + adapter_->lastError();
+    } else if (info.status == SolveStatus::Interrupted) {
+      msg = "Ipopt stopped on request (requestStop) after " + std::to_string(result.iterations) +
+            " iterations";
+    } else if (adapter_->evalFailures() > 0) {
+      if (failed) result.status = SolveStatus::EvaluationError;
+      msg += "; " + std::to_string(adapter_->evalFailures()) +
+             " NLP evaluation(s) failed, last: " + adapter_->lastError();
+    }
+    result.message = msg;
+    if (!adapter_->finalized()) {
+      // Ipopt stopped before it had an iterate: report the starting point.
+      result.solution = PrimalDual();
+      result.solution.x.resize(static_cast<size_t>(nlp.structure().num_variables));
+      if (start && !start->x.empty())
+        result.solution.x = start->x;
+      else
+        nlp.initialGuess(result.solution.x.data());
+      result.message += " (no iterate: the solution is the starting point)";
+    }
+  }
+
+  std::string context_;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  Ipopt::SmartPtr<NlpAdapter> adapter_;
+  bool exact_hessian_ = true;
+  bool allow_warm_start_ = true;
+  solvers::StopFlag stop_;
+};
+
+Schema ipoptSchema() {
+  Schema s;
+  s.withDefault("hessian", ParamType::String, "exact",
+                "Lagrangian Hessian: 'exact' (from the NLP) or 'limited-memory' (L-BFGS, the "
+                "NLP's Hessian is never evaluated)")
+      .choices({"exact", "limited-memory"});
+  s.withDefault("print_level", ParamType::Int, "0",
+                "Ipopt console verbosity, 0 (silent) to 12; 5 is Ipopt's usual iteration log")
+      .range(0, 12);
+  s.withDefault("options", ParamType::Map, "{}",
+                "Any Ipopt 3.11 option by name, e.g. {tol: 1e-6, max_iter: 500, mu_strategy: "
+                "adaptive}; each value is checked against the type and range Ipopt registered. "
+                "These override `hessian` and `print_level`. warm_start_init_point is set per "
+                "solve (yes when the start carries multipliers); set it to 'no' to never warm "
+                "start the duals");
+  return s;
+}
+
+}  // namespace
+}  // namespace ocelot
+
+OCELOT_PLUGIN(registrar) {
+  using namespace ocelot;
+  registrar.addSolver(
+      "ipopt",
+      "Interior-point NLP solver Ipopt 3.11 with MUMPS; exact or limited-memory Hessian, "
+      "primal-dual warm start, every Ipopt option settable",
+      ipoptSchema(), [](const BuildContext&, const Params& params) -> std::shared_ptr<NlpSolver> {
+        return std::make_shared<IpoptSolver>(params);
+      });
+}

@@ -1,0 +1,7 @@
+find_package(NLopt CONFIG QUIET)
+if(NOT NLopt_FOUND)
+  message(STATUS "ocelot: NLopt not found: the nlopt solver plugin is skipped")
+  return()
+endif()
+ocelot_add_plugin(nlopt SOURCES nlopt_solver.cpp LIBRARIES NLopt::nlopt)
+target_include_directories(ocelot_nlopt PRIVATE ${PROJECT_SOURCE_DIR}/solvers)

@@ -1,0 +1,19 @@
+# The solver tests: one shared NLP suite over every solver class in the plugin
+# registry, plus backend-specific tests. Plugins are loaded from the build's
+# plugin directory.
+add_executable(test_solvers
+  solver_fixture.cpp
+  test_solver_suite.cpp
+  test_ipopt.cpp
+  test_nlopt.cpp)
+target_link_libraries(test_solvers PRIVATE ocelot_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_solvers PRIVATE
+  OCELOT_BUILD_PLUGIN_DIR="${OCELOT_BUILD_PLUGIN_DIR}")
+# The solver plugins must be built before the tests run.
+foreach(plugin ocelot_ipopt ocelot_nlopt)
+  if(TARGET ${plugin})
+    add_dependencies(test_solvers ${plugin})
+  endif()
+endforeach()
+# Tests are listed at ctest time: the list depends on the plugins found then.
+gtest_discover_tests(test_solvers DISCOVERY_MODE PRE_TEST)

@@ -1,0 +1,154 @@
+// Tests specific to the `ipopt` solver plugin: option typing, limited-memory
+// Hessian, interruption.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "ocelot/error.hpp"
+#include "solver_fixture.hpp"
+
+namespace ocelot::test {
+namespace {
+
+class IpoptTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!hasSolver("ipopt")) GTEST_SKIP() << "the ipopt plugin is not built";
+  }
+  // The ConfigError message for building ipopt with `yaml`, or "" if it builds.
+  static std::string configError(const std::string& yaml) {
+    try {
+      makeSolver("ipopt", yaml);
+    } catch (const ConfigError& e) {
+      std::cout << "refused " << yaml << ":\n  " << e.what() << "\n";
+      return e.what();
+    }
+    return "";
+  }
+};
+
+TEST_F(IpoptTest, UnknownOptionSuggestsClosest) {
+  const std::string msg = configError("{options: {max_itr: 10}}");
+  EXPECT_NE(msg.find("max_itr"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean 'max_iter'"), std::string::npos) << msg;
+}
+
+TEST_F(IpoptTest, OptionOfWrongTypeIsRefused) {
+  std::string msg = configError("{options: {max_iter: many}}");
+  EXPECT_NE(msg.find("max_iter"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("integer"), std::string::npos) << msg;
+  msg = configError("{options: {max_iter: 2.5}}");
+  EXPECT_NE(msg.find("integer"), std::string::npos) << msg;
+  msg = configError("{options: {tol: fast}}");
+  EXPECT_NE(msg.find("'tol' takes a number"), std::string::npos) << msg;
+  msg = configError("{options: {tol: -1}}");
+  EXPECT_NE(msg.find("> 0"), std::string::npos) << msg;
+  msg = configError("{options: {mu_strategy: quick}}");
+  EXPECT_NE(msg.find("adaptive"), std::string::npos) << msg;
+  msg = configError("{options: {tol: [1, 2]}}");
+  EXPECT_NE(msg.find("not a list"), std::string::npos) << msg;
+}
+
+TEST_F(IpoptTest, TypedOptionsAreApplied) {
+  EXPECT_EQ(configError("{options: {max_iter: 3, tol: 1e-9, mu_strategy: adaptive, "
+                        "nlp_scaling_max_gradient: 100, acceptable_iter: 2}}"),
+            "");
+  auto solver = makeSolver("ipopt", "{options: {max_iter: 3}}");
+  Hs071 nlp;
+  const SolveResult r = solver->solve(nlp, nullptr);
+  EXPECT_EQ(r.status, SolveStatus::MaxIterations) << r.message;
+  EXPECT_EQ(r.iterations, 3);
+  EXPECT_EQ(r.solution.x.size(), 4u);
+}
+
+TEST_F(IpoptTest, LimitedMemoryHessianSolvesHs071WithoutCallingHessian) {
+  for (const char* yaml :
+       {"{hessian: limited-memory}", "{options: {hessian_approximation: limited-memory}}"}) {
+    auto solver = makeSolver("ipopt", yaml);
+    EXPECT_FALSE(solver->capabilities().uses_exact_hessian) << yaml;
+    Hs071 nlp;
+    const SolveResult r = solver->solve(nlp, nullptr);
+    expectOptimum(nlp, r);
+    EXPECT_EQ(nlp.hessian_calls, 0) << yaml;
+  }
+  EXPECT_TRUE(makeSolver("ipopt")->capabilities().uses_exact_hessian);
+}
+
+TEST_F(IpoptTest, ExactHessianIsEvaluated) {
+  auto solver = makeSolver("ipopt");
+  Hs071 nlp;
+  expectOptimum(nlp, solver->solve(nlp, nullptr));
+  EXPECT_GT(nlp.hessian_calls, 0);
+}
+
+TEST_F(IpoptTest, RequestStopFromCallbackInterrupts) {
+  auto solver = makeSolver("ipopt");
+  BoundedRosenbrock nlp;
+  nlp.on_objective = [&](int calls) {
+    if (calls == 3) solver->requestStop();
+  };
+  const SolveResult r = solver->solve(nlp, nullptr);
+  EXPECT_EQ(r.status, SolveStatus::Interrupted) << r.message;
+  EXPECT_LE(r.iterations, 3);
+  EXPECT_EQ(r.solution.x.size(), 2u);
+  // The next solve is not affected by the earlier request.
+  nlp.on_objective = nullptr;
+  expectOptimum(nlp, solver->solve(nlp, nullptr));
+}
+
+TEST_F(IpoptTest, RequestStopFromAnotherThreadInterrupts) {
+  auto solver = makeSolver("ipopt");
+  BoundedRosenbrock nlp;
+  std::atomic<bool> solving{false}, stop_sent{false};
+  // The third objective evaluation waits (at most 10 s) for the other thread's request.
+  nlp.on_objective = [&](int calls) {
+    if (calls != 3) return;
+    solving = true;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!stop_sent && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+  };
+  std::thread stopper([&] {
+    while (!solving) std::this_thread::yield();
+    solver->requestStop();
+    stop_sent = true;
+  });
+  const SolveResult r = solver->solve(nlp, nullptr);
+  solving = true;  // releases the thread if the solve ended early
+  stopper.join();
+  EXPECT_TRUE(stop_sent);
+  EXPECT_EQ(r.status, SolveStatus::Interrupted) << r.message;
+}
+
+TEST_F(IpoptTest, WarmStartReturnsMultipliersAndUsesThem) {
+  auto solver = makeSolver("ipopt");
+  Hs071 nlp;
+  const SolveResult base = solver->solve(nlp, nullptr);
+  ASSERT_TRUE(solveSucceeded(base.status));
+  ASSERT_EQ(base.solution.lambda.size(), 2u);
+  ASSERT_EQ(base.solution.z_lower.size(), 4u);
+  ASSERT_EQ(base.solution.z_upper.size(), 4u);
+  // x0 sits on its lower bound: its bound multiplier is positive.
+  EXPECT_GT(base.solution.z_lower[0], 1e-3);
+  // Re-solving the same problem from its own primal-dual optimum is immediate.
+  const SolveResult again = solver->solve(nlp, &base.solution);
+  std::cout << describe("hs071 cold", base) << "\n"
+            << describe("hs071 from optimum", again) << "\n";
+  EXPECT_TRUE(solveSucceeded(again.status)) << again.message;
+  EXPECT_LT(again.iterations, base.iterations);
+}
+
+TEST_F(IpoptTest, WarmStartOfWrongSizeIsRefused) {
+  auto solver = makeSolver("ipopt");
+  Hs071 nlp;
+  PrimalDual start{{1, 2, 3}, {}, {}, {}};
+  const SolveResult r = solver->solve(nlp, &start);
+  EXPECT_EQ(r.status, SolveStatus::Failed);
+  EXPECT_NE(r.message.find("expected 4"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace ocelot::test
