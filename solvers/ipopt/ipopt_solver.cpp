@@ -11,6 +11,8 @@
 //   Ipopt starts.
 // - Multipliers follow Ipopt's convention: grad f + J^T lambda - z_L + z_U = 0,
 //   with z_L, z_U >= 0.
+#include <dlfcn.h>
+
 #include <IpIpoptApplication.hpp>
 #include <IpRegOptions.hpp>
 #include <IpTNLP.hpp>
@@ -24,6 +26,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/example_config.hpp"
 #include "common/solver_support.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/params.hpp"
@@ -148,6 +151,41 @@ void applyOptions(Ipopt::IpoptApplication& app, const Params& params) {
     }
     if (!ok) params.fail("options", "Ipopt refused option '" + name + "' = '" + text + "'");
   }
+}
+
+// Debian's Ipopt 3.11 is built with MUMPS only; HSL (ma27, ma57, ma77, ma86,
+// ma97, mc19) and Pardiso are loaded at run time from libhsl.so / libpardiso.so
+// when present. Without them Ipopt fails every solve, and for ma77/ma86/ma97
+// aborts the process, so refuse such a setting when the solver is built.
+void checkRuntimeLibraries(Ipopt::IpoptApplication& app, const Params& params) {
+  const auto loadable = [](const char* library, std::string& error) {
+    void* handle = dlopen(library, RTLD_LAZY | RTLD_LOCAL);
+    if (handle) {
+      dlclose(handle);
+      return true;
+    }
+    const char* e = dlerror();
+    error = e ? e : "unknown error";
+    return false;
+  };
+  const auto check = [&](const char* option, const std::vector<std::string>& builtin) {
+    std::string value;
+    app.Options()->GetStringValue(option, value, "");
+    if (value.empty() || std::find(builtin.begin(), builtin.end(), value) != builtin.end()) return;
+    const char* library = value == "pardiso" ? "libpardiso.so" : "libhsl.so";
+    std::string error;
+    if ((value == "pardiso" || value.rfind("ma", 0) == 0 || value == "mc19") &&
+        loadable(library, error))
+      return;
+    params.fail("options", std::string(option) + " '" + value +
+                               "' is not available: this Ipopt 3.11 build has only MUMPS" +
+                               (error.empty() ? std::string()
+                                              : " and " + std::string(library) +
+                                                    " cannot be loaded (" + error + ")") +
+                               "; use " + option + ": " + builtin.front());
+  };
+  check("linear_solver", {"mumps"});
+  check("linear_system_scaling", {"none", "slack-based"});
 }
 
 bool userSetOption(const Params& params, const std::string& name) {
@@ -385,6 +423,7 @@ class IpoptSolver final : public NlpSolver {
     o.SetStringValue("sb", "yes");             // no banner
     o.SetStringValue("option_file_name", "");  // never read ./ipopt.opt behind the config's back
     applyOptions(*app_, params);               // `options` override the keys above
+    checkRuntimeLibraries(*app_, params);
     std::string hessian;
     o.GetStringValue("hessian_approximation", hessian, "");
     exact_hessian_ = hessian == "exact";
@@ -533,11 +572,12 @@ Schema ipoptSchema() {
 
 OCELOT_PLUGIN(registrar) {
   using namespace ocelot;
+  const auto factory = [](const BuildContext&, const Params& params) -> std::shared_ptr<NlpSolver> {
+    return std::make_shared<IpoptSolver>(params);
+  };
   registrar.addSolver(
       "ipopt",
       "Interior-point NLP solver Ipopt 3.11 with MUMPS; exact or limited-memory Hessian, "
       "primal-dual warm start, every Ipopt option settable",
-      ipoptSchema(), [](const BuildContext&, const Params& params) -> std::shared_ptr<NlpSolver> {
-        return std::make_shared<IpoptSolver>(params);
-      });
+      ipoptSchema(), factory, solvers::exampleConfig("{plugin: ipopt}"));
 }

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "common/example_config.hpp"
 #include "common/solver_support.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/params.hpp"
@@ -443,11 +444,12 @@ Schema nloptSchema() {
 
 OCELOT_PLUGIN(registrar) {
   using namespace ocelot;
+  const auto factory = [](const BuildContext&, const Params& params) -> std::shared_ptr<NlpSolver> {
+    return std::make_shared<NloptSolver>(params);
+  };
   registrar.addSolver(
       "nlopt",
       "NLopt 2.7 SLSQP or augmented Lagrangian for SMALL NLPs: dense m x n constraint Jacobian "
       "(max_variables 2000), no Hessian, primal-only warm start",
-      nloptSchema(), [](const BuildContext&, const Params& params) -> std::shared_ptr<NlpSolver> {
-        return std::make_shared<NloptSolver>(params);
-      });
+      nloptSchema(), factory, solvers::exampleConfig("{plugin: nlopt, algorithm: slsqp}"));
 }

@@ -2,6 +2,7 @@
 # registry, plus backend-specific tests. Plugins are loaded from the build's
 # plugin directory.
 add_executable(test_solvers
+  alloc_counter.cpp
   solver_fixture.cpp
   test_solver_suite.cpp
   test_ipopt.cpp

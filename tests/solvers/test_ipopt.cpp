@@ -53,6 +53,18 @@ TEST_F(IpoptTest, OptionOfWrongTypeIsRefused) {
   EXPECT_NE(msg.find("not a list"), std::string::npos) << msg;
 }
 
+// ma77/ma86/ma97 without libhsl.so make Ipopt 3.11 abort the process: they
+// must be refused when the solver is built.
+TEST_F(IpoptTest, UnavailableLinearSolverIsRefusedAtConfigTime) {
+  for (const char* yaml : {"{options: {linear_solver: ma97}}", "{options: {linear_solver: ma27}}",
+                           "{options: {linear_solver: pardiso}}"}) {
+    const std::string msg = configError(yaml);
+    if (msg.empty()) continue;  // this machine has the library
+    EXPECT_NE(msg.find("use linear_solver: mumps"), std::string::npos) << msg;
+  }
+  EXPECT_EQ(configError("{options: {linear_solver: mumps}}"), "");
+}
+
 TEST_F(IpoptTest, TypedOptionsAreApplied) {
   EXPECT_EQ(configError("{options: {max_iter: 3, tol: 1e-9, mu_strategy: adaptive, "
                         "nlp_scaling_max_gradient: 100, acceptable_iter: 2}}"),

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <string>
 
+#include "alloc_counter.hpp"
 #include "solver_fixture.hpp"
 
 namespace ocelot::test {
@@ -68,6 +69,23 @@ TEST_P(NloptAlgorithms, ReportsNoMultipliersAndIgnoresHessian) {
 std::string algorithmName(const ::testing::TestParamInfo<std::string>& info) {
   static const char* const names[] = {"slsqp", "auglag_lbfgs", "auglag_slsqp"};
   return names[info.index];
+}
+
+// Between the second and the last objective evaluation (NLopt allocates its
+// work space at the start) the plugin's callbacks allocate nothing.
+TEST_P(NloptAlgorithms, CallbacksDoNotAllocate) {
+  Hs071 nlp;
+  long second = -1, last = -1;
+  nlp.on_objective = [&](int calls) {
+    const long now = allocationCount();
+    if (calls == 2) second = now;
+    last = now;
+  };
+  const SolveResult r = solver->solve(nlp, nullptr);
+  ASSERT_TRUE(solveSucceeded(r.status)) << r.message;
+  ASSERT_GT(nlp.objective_calls, 2);
+  EXPECT_EQ(last, second) << "allocations between objective evaluations 2 and "
+                          << nlp.objective_calls;
 }
 
 INSTANTIATE_TEST_SUITE_P(Nlopt, NloptAlgorithms,
