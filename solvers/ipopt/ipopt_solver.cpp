@@ -207,13 +207,9 @@ class NlpAdapter final : public Ipopt::TNLP {
     exact_hessian_ = exact_hessian;
     stop_ = &stop;
     result_ = &result;
-    eval_time_s_ = 0.0;
     iterations_ = 0;
-    eval_failures_ = 0;
-    exception_ = false;
     finalized_ = false;
-    last_error_.clear();
-    last_error_.reserve(512);
+    guard_.reset();
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -228,7 +224,7 @@ class NlpAdapter final : public Ipopt::TNLP {
   }
 
   bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
-    return guarded([&] {
+    return guard_(*nlp_, [&] {
       nlp_->bounds(x_l, x_u, g_l, g_u);
       return true;
     });
@@ -239,7 +235,7 @@ class NlpAdapter final : public Ipopt::TNLP {
     if (init_x) {
       if (start_ && !start_->x.empty()) {
         std::copy_n(start_->x.data(), n, x);
-      } else if (!guarded([&] {
+      } else if (!guard_(*nlp_, [&] {
                    nlp_->initialGuess(x);
                    return true;
                  })) {
@@ -259,13 +255,13 @@ class NlpAdapter final : public Ipopt::TNLP {
   }
 
   bool eval_f(Index, const Number* x, bool, Number& obj_value) override {
-    return guarded([&] { return nlp_->objective(x, obj_value); });
+    return guard_(*nlp_, [&] { return nlp_->objective(x, obj_value); });
   }
   bool eval_grad_f(Index, const Number* x, bool, Number* grad_f) override {
-    return guarded([&] { return nlp_->gradient(x, grad_f); });
+    return guard_(*nlp_, [&] { return nlp_->gradient(x, grad_f); });
   }
   bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
-    return guarded([&] { return nlp_->constraints(x, g); });
+    return guard_(*nlp_, [&] { return nlp_->constraints(x, g); });
   }
   bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* iRow, Index* jCol,
                   Number* values) override {
@@ -275,7 +271,7 @@ class NlpAdapter final : public Ipopt::TNLP {
       std::copy(s.jac_cols.begin(), s.jac_cols.end(), jCol);
       return true;
     }
-    return guarded([&] { return nlp_->jacobian(x, values); });
+    return guard_(*nlp_, [&] { return nlp_->jacobian(x, values); });
   }
   bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool,
               Index, Index* iRow, Index* jCol, Number* values) override {
@@ -286,7 +282,7 @@ class NlpAdapter final : public Ipopt::TNLP {
       std::copy(s.hess_cols.begin(), s.hess_cols.end(), jCol);
       return true;
     }
-    return guarded([&] { return nlp_->hessian(x, obj_factor, lambda, values); });
+    return guard_(*nlp_, [&] { return nlp_->hessian(x, obj_factor, lambda, values); });
   }
 
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
@@ -306,15 +302,12 @@ class NlpAdapter final : public Ipopt::TNLP {
                              Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
-    return !(exception_ || stop_->requested());
+    return !(guard_.threw() || stop_->requested());
   }
 
-  double evalTime() const { return eval_time_s_; }
+  const solvers::GuardedEvaluation& evaluations() const { return guard_; }
   int iterations() const { return iterations_; }
-  int evalFailures() const { return eval_failures_; }
-  bool exceptionThrown() const { return exception_; }
   bool finalized() const { return finalized_; }
-  const std::string& lastError() const { return last_error_; }
 
  private:
   static void copyOrZero(const std::vector<double>& v, Index size, Number* out) {
@@ -324,35 +317,15 @@ class NlpAdapter final : public Ipopt::TNLP {
       std::fill_n(out, size, 0.0);
   }
 
-  // Times the evaluation, records a failure with the NLP's explanation, and
-  // keeps exceptions from unwinding through Ipopt.
-  template <class F>
-  bool guarded(F&& evaluate) {
-    solvers::ScopedTimer timer(eval_time_s_);
-    try {
-      if (evaluate()) return true;
-      ++eval_failures_;
-      last_error_ = nlp_->lastError();
-    } catch (const std::exception& e) {
-      ++eval_failures_;
-      exception_ = true;
-      last_error_ = e.what();
-    }
-    return false;
-  }
-
   SparseNlp* nlp_ = nullptr;
   const PrimalDual* start_ = nullptr;
   bool warm_duals_ = false;
   bool exact_hessian_ = true;
   const solvers::StopFlag* stop_ = nullptr;
   SolveResult* result_ = nullptr;
-  double eval_time_s_ = 0.0;
+  solvers::GuardedEvaluation guard_;
   int iterations_ = 0;
-  int eval_failures_ = 0;
-  bool exception_ = false;
   bool finalized_ = false;
-  std::string last_error_;
 };
 
 // ---- status mapping -----------------------------------------------------------------
@@ -476,7 +449,7 @@ class IpoptSolver final : public NlpSolver {
       result.message = std::string("exception: ") + e.what();
     }
     result.solve_time_s = solvers::secondsSince(t0);
-    result.eval_time_s = adapter_->evalTime();
+    result.eval_time_s = adapter_->evaluations().timeSeconds();
     result.iterations = adapter_->iterations();
     describeOutcome(status, nlp, start, result);
     return result;
@@ -517,16 +490,16 @@ class IpoptSolver final : public NlpSolver {
     std::string msg = std::string("Ipopt: ") + info.text;
     if (!result.message.empty()) msg += "; " + result.message;
     const bool failed = !solveSucceeded(info.status) && info.status != SolveStatus::MaxIterations;
-    if (adapter_->exceptionThrown()) {
+    if (adapter_->evaluations().threw()) {
       result.status = SolveStatus::EvaluationError;
-      msg = "Ipopt stopped: the NLP threw during evaluation: " + adapter_->lastError();
+      msg = "Ipopt stopped: an NLP evaluation threw an " + adapter_->evaluations().lastError();
     } else if (info.status == SolveStatus::Interrupted) {
       msg = "Ipopt stopped on request (requestStop) after " + std::to_string(result.iterations) +
             " iterations";
-    } else if (adapter_->evalFailures() > 0) {
+    } else if (adapter_->evaluations().failures() > 0) {
       if (failed) result.status = SolveStatus::EvaluationError;
-      msg += "; " + std::to_string(adapter_->evalFailures()) +
-             " NLP evaluation(s) failed, last: " + adapter_->lastError();
+      msg += "; " + std::to_string(adapter_->evaluations().failures()) +
+             " NLP evaluation(s) failed, last: " + adapter_->evaluations().lastError();
     }
     result.message = msg;
     if (!adapter_->finalized()) {
@@ -571,13 +544,9 @@ Schema ipoptSchema() {
 }  // namespace ocelot
 
 OCELOT_PLUGIN(registrar) {
-  using namespace ocelot;
-  const auto factory = [](const BuildContext&, const Params& params) -> std::shared_ptr<NlpSolver> {
-    return std::make_shared<IpoptSolver>(params);
-  };
-  registrar.addSolver(
-      "ipopt",
+  ocelot::solvers::addSolverClass<ocelot::IpoptSolver>(
+      registrar, "ipopt",
       "Interior-point NLP solver Ipopt 3.11 with MUMPS; exact or limited-memory Hessian, "
       "primal-dual warm start, every Ipopt option settable",
-      ipoptSchema(), factory, solvers::exampleConfig("{plugin: ipopt}"));
+      ocelot::ipoptSchema(), ocelot::solvers::exampleConfig("{plugin: ipopt}"));
 }

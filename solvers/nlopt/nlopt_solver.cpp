@@ -92,7 +92,7 @@ class NloptSolver final : public NlpSolver {
     result.objective = f;
     result.iterations = evaluations_;
     classify(code, opt.get(), result);
-    result.eval_time_s = eval_time_s_;
+    result.eval_time_s = guard_.timeSeconds();
     result.solve_time_s = solvers::secondsSince(t0);
     nlp_ = nullptr;
     return result;
@@ -162,11 +162,8 @@ class NloptSolver final : public NlpSolver {
     cached_x_.assign(n_, std::nan(""));
     g_valid_ = jac_valid_ = false;
     evaluations_ = 0;
-    eval_time_s_ = 0.0;
-    eval_failed_ = false;
+    guard_.reset();
     bad_iterate_ = false;
-    last_error_.clear();
-    last_error_.reserve(512);
     return "";
   }
 
@@ -218,31 +215,21 @@ class NloptSolver final : public NlpSolver {
   bool keepGoing(const double* x) {
     if (!bad_iterate_ && !std::all_of(x, x + n_, [](double v) { return std::isfinite(v); }))
       bad_iterate_ = true;
-    if (stop_.requested() || eval_failed_ || bad_iterate_) {
+    if (stop_.requested() || evalFailed() || bad_iterate_) {
       nlopt_force_stop(opt_);
       return false;
     }
     return true;
   }
 
-  template <class F>
-  bool guarded(F&& evaluate) {
-    solvers::ScopedTimer timer(eval_time_s_);
-    try {
-      if (evaluate()) return true;
-      last_error_ = nlp_->lastError();
-    } catch (const std::exception& e) {
-      last_error_ = std::string("exception: ") + e.what();
-    }
-    eval_failed_ = true;
-    return false;
-  }
+  bool evalFailed() const { return guard_.failures() > 0; }
 
   double evalObjective(const double* x, double* grad) {
     if (!keepGoing(x)) return HUGE_VAL;
     ++evaluations_;
     double f = 0.0;
-    if (!guarded([&] { return nlp_->objective(x, f) && (!grad || nlp_->gradient(x, grad)); })) {
+    if (!guard_(*nlp_,
+                [&] { return nlp_->objective(x, f) && (!grad || nlp_->gradient(x, grad)); })) {
       keepGoing(x);
       return HUGE_VAL;
     }
@@ -256,10 +243,10 @@ class NloptSolver final : public NlpSolver {
       std::copy_n(x, n_, cached_x_.data());
       g_valid_ = jac_valid_ = false;
     }
-    if (!g_valid_) g_valid_ = guarded([&] { return nlp_->constraints(x, g_.data()); });
+    if (!g_valid_) g_valid_ = guard_(*nlp_, [&] { return nlp_->constraints(x, g_.data()); });
     if (!g_valid_) return false;
     if (need_jacobian && !jac_valid_)
-      jac_valid_ = guarded([&] { return nlp_->jacobian(x, jac_values_.data()); });
+      jac_valid_ = guard_(*nlp_, [&] { return nlp_->jacobian(x, jac_values_.data()); });
     return !need_jacobian || jac_valid_;
   }
 
@@ -326,9 +313,9 @@ class NloptSolver final : public NlpSolver {
     std::string text = name + ": " + nlopt_result_to_string(code);
     if (const char* err = nlopt_get_errmsg(opt)) text += std::string(" (") + err + ")";
     text += ", " + std::to_string(evaluations_) + " objective evaluations";
-    if (eval_failed_) {
+    if (evalFailed()) {
       result.status = SolveStatus::EvaluationError;
-      result.message = text + "; NLP evaluation failed: " + last_error_;
+      result.message = text + "; NLP evaluation failed: " + guard_.lastError();
       return;
     }
     // A stop request makes some local optimizers (LBFGS inside AUGLAG) report
@@ -349,9 +336,9 @@ class NloptSolver final : public NlpSolver {
     }
     std::string where;
     const double violation = maxViolation(result.solution.x.data(), where);
-    if (eval_failed_) {
+    if (evalFailed()) {
       result.status = SolveStatus::EvaluationError;
-      result.message = text + "; NLP evaluation failed at the final point: " + last_error_;
+      result.message = text + "; NLP evaluation failed at the final point: " + guard_.lastError();
       return;
     }
     const bool feasible = violation <= constraint_tol_;
@@ -404,10 +391,8 @@ class NloptSolver final : public NlpSolver {
   std::vector<double> g_, jac_values_, cached_x_;
   bool g_valid_ = false, jac_valid_ = false;
   int evaluations_ = 0;
-  double eval_time_s_ = 0.0;
-  bool eval_failed_ = false;
+  solvers::GuardedEvaluation guard_;
   bool bad_iterate_ = false;
-  std::string last_error_;
   solvers::StopFlag stop_;
 };
 
@@ -443,13 +428,9 @@ Schema nloptSchema() {
 }  // namespace ocelot
 
 OCELOT_PLUGIN(registrar) {
-  using namespace ocelot;
-  const auto factory = [](const BuildContext&, const Params& params) -> std::shared_ptr<NlpSolver> {
-    return std::make_shared<NloptSolver>(params);
-  };
-  registrar.addSolver(
-      "nlopt",
+  ocelot::solvers::addSolverClass<ocelot::NloptSolver>(
+      registrar, "nlopt",
       "NLopt 2.7 SLSQP or augmented Lagrangian for SMALL NLPs: dense m x n constraint Jacobian "
       "(max_variables 2000), no Hessian, primal-only warm start",
-      nloptSchema(), factory, solvers::exampleConfig("{plugin: nlopt, algorithm: slsqp}"));
+      ocelot::nloptSchema(), ocelot::solvers::exampleConfig("{plugin: nlopt, algorithm: slsqp}"));
 }

@@ -10,8 +10,10 @@ add_executable(test_solvers
 target_link_libraries(test_solvers PRIVATE ocelot_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_solvers PRIVATE
   OCELOT_BUILD_PLUGIN_DIR="${OCELOT_BUILD_PLUGIN_DIR}")
-# The solver plugins must be built before the tests run.
-foreach(plugin ocelot_ipopt ocelot_nlopt)
+# The solver plugins must be built before the tests run, and the plugins their
+# example configs use (double integrator, trapezoidal, multiple shooting).
+foreach(plugin ocelot_ipopt ocelot_nlopt ocelot_basic ocelot_examples ocelot_trapezoidal
+               ocelot_multiple_shooting)
   if(TARGET ${plugin})
     add_dependencies(test_solvers ${plugin})
   endif()

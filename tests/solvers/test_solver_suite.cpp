@@ -6,8 +6,11 @@
 #include <cctype>
 #include <cmath>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
+#include "ocelot/config.hpp"
+#include "ocelot/error.hpp"
 #include "solver_fixture.hpp"
 
 namespace ocelot::test {
@@ -74,6 +77,19 @@ TEST_P(SolverSuite, NanEvaluationIsAnEvaluationError) {
       << "message '" << r.message << "' lacks the NLP's error '" << nlp.lastError() << "'";
 }
 
+// An exception thrown inside an NLP callback must not unwind through the
+// solver library: it ends the solve with its message.
+TEST_P(SolverSuite, ThrowingEvaluationIsAnEvaluationError) {
+  Hs071 nlp;
+  nlp.on_objective = [](int calls) {
+    if (calls == 2) throw std::runtime_error("model blew up at knot 3");
+  };
+  const SolveResult r = solve(nlp);
+  std::cout << describe("hs071 throwing", r) << "\n  " << r.message << "\n";
+  EXPECT_EQ(r.status, SolveStatus::EvaluationError) << r.message;
+  EXPECT_NE(r.message.find("model blew up at knot 3"), std::string::npos) << r.message;
+}
+
 TEST_P(SolverSuite, CapabilitiesMatchBehaviour) {
   const SolverCapabilities caps = solver->capabilities();
   EXPECT_TRUE(caps.equality_constraints);
@@ -112,6 +128,35 @@ TEST_P(SolverSuite, WarmStartFromNearbyOptimum) {
     EXPECT_FALSE(base.solution.lambda.empty());
     EXPECT_LT(warm.iterations, cold.iterations);
   }
+}
+
+// The example config the plugin registers, end to end: composed by the core,
+// transcribed, solved. It uses other plugins (dynamics, transcription...);
+// without them the test is skipped, naming what is missing.
+TEST_P(SolverSuite, RegisteredExampleConfigSolves) {
+  const PluginClass& cls = plugins().registry->get(PluginKind::Solver, GetParam());
+  ASSERT_FALSE(cls.example_config.empty()) << GetParam() << " registers no example config";
+  Config config;
+  config.root = YAML::Load(cls.example_config);
+  config.file = GetParam() + " example";
+  config.dir = ".";
+  ocelot::Setup setup;  // qualified: gtest has a Test::Setup member
+  try {
+    setup = buildSetup(config, *plugins().registry);
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    if (what.find("unknown") != std::string::npos && what.find("plugin") != std::string::npos)
+      GTEST_SKIP() << "a plugin of the example is not built: " << what;
+    FAIL() << what;
+  }
+  bool used = false;
+  for (const auto& [plugin, instance] : setup.instances) used = used || plugin == GetParam();
+  EXPECT_TRUE(used) << "the example config does not use " << GetParam();
+  auto nlp = setup.transcription->transcribe(setup.problem);
+  const SolveResult r = setup.solver->solve(*nlp, nullptr);
+  std::cout << describe(GetParam() + " example", r) << "\n";
+  EXPECT_TRUE(solveSucceeded(r.status)) << solveStatusName(r.status) << ": " << r.message;
+  EXPECT_LT(nlp->maxViolation(r.solution.x.data()).value, 1e-6);
 }
 
 std::string paramName(const ::testing::TestParamInfo<std::string>& info) {
