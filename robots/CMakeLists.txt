@@ -1,5 +1,6 @@
 # ocelot_robot: rigid-body model library (URDF loading, kinematics, centroidal quantities and
 # their exact derivatives).
+include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
@@ -14,9 +15,14 @@ add_library(ocelot_robot SHARED
 add_library(ocelot::robot ALIAS ocelot_robot)
 target_include_directories(ocelot_robot PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ocelot_robot PUBLIC cxx_std_17)
 target_link_libraries(ocelot_robot PUBLIC Eigen3::Eigen PRIVATE PkgConfig::URDFDOM)
 target_compile_options(ocelot_robot PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
-set_target_properties(ocelot_robot PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(ocelot_robot PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME robot)
+
+install(TARGETS ocelot_robot EXPORT ocelotTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ocelot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")

@@ -76,7 +76,8 @@ void computeMomentum(const Model& model, Data& data, const Eigen::Ref<const Eige
     d.velocity[k] = d.velocity[m.bodies[k].parent] + d.kin[k].S * nu[6 + m.bodies[k].joint];
   for (int k = 0; k < nb; ++k) d.subtree_momentum[k] = d.inertia[k] * d.velocity[k];
   for (int k = nb - 1; k > 0; --k)
-    d.subtree_momentum[m.bodies[k].parent] = d.subtree_momentum[m.bodies[k].parent] + d.subtree_momentum[k];
+    d.subtree_momentum[m.bodies[k].parent] =
+        d.subtree_momentum[m.bodies[k].parent] + d.subtree_momentum[k];
   const Force& H = d.subtree_momentum[0];
   d.momentum = H;
   d.h_lin = H.f;

@@ -88,8 +88,7 @@ void centroidalMomentumHessian(const Model& model, const Data& data,
   const DataImpl& d = momentumData(model, data);
   const int nq = m.nq, nv = m.nv, n = m.n;
   detail::checkShape("centroidalMomentumHessian: lambda", lambda.size(), 1, 6, 1);
-  detail::checkShape("centroidalMomentumHessian", hessian.rows(), hessian.cols(), nq + nv,
-                     nq + nv);
+  detail::checkShape("centroidalMomentumHessian", hessian.rows(), hessian.cols(), nq + nv, nq + nv);
   const Vector3d lam_p = lambda.head<3>(), lam_w = lambda.tail<3>();
   const Vector3d mu_w = d.R.transpose() * lam_w;
   const Motion Mc{mu_w, d.R.transpose() * lam_p + d.com.cross(mu_w)};

@@ -29,16 +29,16 @@ enum class JointType { kRevolute, kPrismatic };
 /// One rigid body = one controlled joint plus every link welded to it (fixed or locked joints).
 /// Body frame = joint frame after the joint motion.
 struct Body {
-  int parent = -1;                  // parent body, -1 for the base
-  int joint = -1;                   // index of the joint in s, -1 for the base
+  int parent = -1;  // parent body, -1 for the base
+  int joint = -1;   // index of the joint in s, -1 for the base
   JointType type = JointType::kRevolute;
-  Pose placement;                   // joint frame (before motion) in the parent body frame
+  Pose placement;                     // joint frame (before motion) in the parent body frame
   Vector3d axis = Vector3d::UnitZ();  // unit axis in the joint (= body) frame
   double mass = 0.0;
-  Vector3d com = Vector3d::Zero();              // CoM in the body frame
-  Matrix3d inertia = Matrix3d::Zero();          // rotational inertia about the CoM, body axes
-  int depth = 0;                    // 0 for the base
-  int subtree_end = 0;              // bodies [k, subtree_end) form the subtree of k (preorder)
+  Vector3d com = Vector3d::Zero();      // CoM in the body frame
+  Matrix3d inertia = Matrix3d::Zero();  // rotational inertia about the CoM, body axes
+  int depth = 0;                        // 0 for the base
+  int subtree_end = 0;                  // bodies [k, subtree_end) form the subtree of k (preorder)
 };
 
 struct Frame {
@@ -62,9 +62,7 @@ struct ModelImpl {
 
   int qIndex(int body) const { return 7 + bodies[body].joint; }
   /// True if body a is an ancestor of body b or a == b.
-  bool isAncestorOrSelf(int a, int b) const {
-    return a <= b && b < bodies[a].subtree_end;
-  }
+  bool isAncestorOrSelf(int a, int b) const { return a <= b && b < bodies[a].subtree_end; }
 };
 
 // ---------------------------------------------------------------- spatial algebra
@@ -87,18 +85,30 @@ inline Motion cross(const Motion& s, const Motion& m) {
 inline Force crossForce(const Motion& s, const Force& f) {
   return {s.w.cross(f.n) + s.v.cross(f.f), s.w.cross(f.f)};
 }
-inline double dot(const Motion& m, const Force& f) { return m.w.dot(f.n) + m.v.dot(f.f); }
-inline Motion operator+(const Motion& a, const Motion& b) { return {a.w + b.w, a.v + b.v}; }
-inline Motion operator*(const Motion& a, double s) { return {a.w * s, a.v * s}; }
-inline Force operator+(const Force& a, const Force& b) { return {a.n + b.n, a.f + b.f}; }
-inline Force operator-(const Force& a, const Force& b) { return {a.n - b.n, a.f - b.f}; }
+inline double dot(const Motion& m, const Force& f) {
+  return m.w.dot(f.n) + m.v.dot(f.f);
+}
+inline Motion operator+(const Motion& a, const Motion& b) {
+  return {a.w + b.w, a.v + b.v};
+}
+inline Motion operator*(const Motion& a, double s) {
+  return {a.w * s, a.v * s};
+}
+inline Force operator+(const Force& a, const Force& b) {
+  return {a.n + b.n, a.f + b.f};
+}
+inline Force operator-(const Force& a, const Force& b) {
+  return {a.n - b.n, a.f - b.f};
+}
 
 /// Spatial inertia at O: mass, first moment h = m c, rotational inertia about O.
 struct Inertia {
   double m = 0.0;
   Vector3d h = Vector3d::Zero();
   Matrix3d I = Matrix3d::Zero();
-  Force operator*(const Motion& v) const { return {I * v.w + h.cross(v.v), m * v.v - h.cross(v.w)}; }
+  Force operator*(const Motion& v) const {
+    return {I * v.w + h.cross(v.v), m * v.v - h.cross(v.w)};
+  }
   Inertia& operator+=(const Inertia& o) {
     m += o.m;
     h += o.h;
@@ -139,7 +149,7 @@ inline Matrix3d quatToMatrix(const Quat& q) {
   const double w = q.w, x = q.u.x(), y = q.u.y(), z = q.u.z();
   Matrix3d r;
   r << w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),    //
+      2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),   //
       2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z;
   return r;
 }
@@ -148,9 +158,8 @@ inline Matrix3d quatToMatrix(const Quat& q) {
 template <class Block>
 void quatJacobian(const Quat& q, const Vector3d& v, Block&& jac) {
   jac.col(0) = 2.0 * (q.w * v + q.u.cross(v));
-  jac.template rightCols<3>() =
-      2.0 * (q.u * v.transpose() - v * q.u.transpose() + q.u.dot(v) * Matrix3d::Identity() -
-             q.w * skew(v));
+  jac.template rightCols<3>() = 2.0 * (q.u * v.transpose() - v * q.u.transpose() +
+                                       q.u.dot(v) * Matrix3d::Identity() - q.w * skew(v));
 }
 
 /// Adds d (lambda^T R(rho) v) / d rho to a 4-vector.
@@ -201,17 +210,17 @@ struct DataImpl {
   std::vector<Inertia> inertia;    // each body's own inertia at O
   std::vector<Inertia> composite;  // subtree inertia at O
   Vector3d com = Vector3d::Zero();
-  Eigen::MatrixXd com_jacobian;    // 3 x n: d c_B / d s
-  std::vector<Force> cmm_joint;    // per body: composite * S (momentum at O per unit sdot)
-  Eigen::MatrixXd cmm;             // 6 x nv, at the CoM, base coordinates, [linear; angular]
+  Eigen::MatrixXd com_jacobian;  // 3 x n: d c_B / d s
+  std::vector<Force> cmm_joint;  // per body: composite * S (momentum at O per unit sdot)
+  Eigen::MatrixXd cmm;           // 6 x nv, at the CoM, base coordinates, [linear; angular]
 
   // Stage 3: momentum.
-  std::vector<Motion> velocity;     // body spatial velocity (base coords, at O)
+  std::vector<Motion> velocity;  // body spatial velocity (base coords, at O)
   std::vector<Force> subtree_momentum;
-  std::vector<Force> dmomentum;     // d H_O / d s_k per body k (at O)
-  Force momentum;                   // H_O
+  std::vector<Force> dmomentum;                                 // d H_O / d s_k per body k (at O)
+  Force momentum;                                               // H_O
   Vector3d h_lin = Vector3d::Zero(), h_ang = Vector3d::Zero();  // at the CoM, base coords
-  Eigen::MatrixXd momentum_ds;      // 6 x n: d h_B / d s (at the CoM, base coords)
+  Eigen::MatrixXd momentum_ds;  // 6 x n: d h_B / d s (at the CoM, base coords)
 
   bool hasKinematics() const { return kinematics_id != 0; }
   bool hasCentroidal() const { return hasKinematics() && centroidal_of == kinematics_id; }
@@ -257,8 +266,9 @@ inline void addRhoJointTerm(const ModelImpl& m, const DataImpl& d, int body_j,
 
 /// Adds sign * mu . (w_i x J_j) to H(s_i, s_j) and H(s_j, s_i) for every revolute ancestor i of
 /// body j (including j itself): d J_j / d s_i = w_i x J_j for an attached vector.
-inline void addAncestorTerms(const ModelImpl& m, const DataImpl& d, int body_j, const Vector3d& jac_j,
-                             const Vector3d& mu, Eigen::Ref<Eigen::MatrixXd> hess) {
+inline void addAncestorTerms(const ModelImpl& m, const DataImpl& d, int body_j,
+                             const Vector3d& jac_j, const Vector3d& mu,
+                             Eigen::Ref<Eigen::MatrixXd> hess) {
   const Vector3d jxmu = jac_j.cross(mu);  // mu . (w x J) = w . (J x mu)
   const int cj = m.qIndex(body_j);
   for (int i = body_j; i > 0; i = m.bodies[i].parent) {

@@ -20,9 +20,22 @@ using Eigen::Vector3d;
 
 namespace {
 
-const DataImpl& kinematicsData(const Model& model, const Data& data) {
+/// Common preamble: checks the call order, the frames and the shapes (output rows x nq, or
+/// nq x nq for a Hessian with its lambda), and zeroes the output. Allocates only to report an
+/// error.
+const DataImpl& prepare(const Model& model, const Data& data, FrameIndex a, FrameIndex b,
+                        const char* what, Eigen::Ref<Eigen::MatrixXd> out, Eigen::Index rows,
+                        const Eigen::Ref<const Eigen::VectorXd>* lambda = nullptr,
+                        Eigen::Index lambda_size = 0) {
   detail::assertData(model, data);
   assert(data.impl().hasKinematics() && "call computeKinematics first");
+  const ModelImpl& m = model.impl();
+  detail::checkFrame(m, a);
+  detail::checkFrame(m, b);
+  detail::checkShape(what, out.rows(), out.cols(), rows, m.nq);
+  if (lambda && lambda->size() != lambda_size)
+    detail::checkShape((std::string(what) + ": lambda").c_str(), lambda->size(), 1, lambda_size, 1);
+  out.setZero();
   return data.impl();
 }
 
@@ -77,8 +90,8 @@ void relativeVectorJacobian(const ModelImpl& m, const DataImpl& d, int body_a, c
 
 /// In the tree re-rooted at F the path is one chain F ... c ... A; for i before j on it
 /// (or i = j): d^2 y / ds_i ds_j = sigma_i sigma_j R_F^T (w_i x J_j(v)).
-void addRelativeVectorHessian(const ModelImpl& m, const DataImpl& d, int body_a,
-                              const Vector3d& v, bool is_point, int body_f, const Matrix3d& R_f,
+void addRelativeVectorHessian(const ModelImpl& m, const DataImpl& d, int body_a, const Vector3d& v,
+                              bool is_point, int body_f, const Matrix3d& R_f,
                               const Vector3d& lambda, Eigen::Ref<Eigen::MatrixXd> hess) {
   const int c = commonAncestor(m, body_a, body_f);
   const Vector3d mu = R_f * lambda;
@@ -108,37 +121,28 @@ void addRelativeVectorHessian(const ModelImpl& m, const DataImpl& d, int body_a,
 // ------------------------------------------------------------------------ frame position
 void framePositionJacobian(const Model& model, const Data& data, FrameIndex frame,
                            const Vector3d& point, Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  const DataImpl& d = prepare(model, data, frame, frame, "framePositionJacobian", jacobian, 3);
   const ModelImpl& m = model.impl();
-  const DataImpl& d = kinematicsData(model, data);
-  detail::checkFrame(m, frame);
-  detail::checkShape("framePositionJacobian", jacobian.rows(), jacobian.cols(), 3, m.nq);
   const Pose f = detail::framePoseInBase(m, d, frame);
-  jacobian.setZero();
   worldVectorJacobian(m, d, m.frames[frame].body, f.R * point + f.p, true, jacobian);
 }
 
 void framePositionHessian(const Model& model, const Data& data, FrameIndex frame,
                           const Vector3d& point, const Eigen::Ref<const Eigen::VectorXd>& lambda,
                           Eigen::Ref<Eigen::MatrixXd> hessian) {
+  const DataImpl& d =
+      prepare(model, data, frame, frame, "framePositionHessian", hessian, model.nq(), &lambda, 3);
   const ModelImpl& m = model.impl();
-  const DataImpl& d = kinematicsData(model, data);
-  detail::checkFrame(m, frame);
-  detail::checkShape("framePositionHessian: lambda", lambda.size(), 1, 3, 1);
-  detail::checkShape("framePositionHessian", hessian.rows(), hessian.cols(), m.nq, m.nq);
   const Pose f = detail::framePoseInBase(m, d, frame);
-  hessian.setZero();
   addWorldVectorHessian(m, d, m.frames[frame].body, f.R * point + f.p, true, lambda, hessian);
 }
 
 // ------------------------------------------------------------------------ frame rotation
 void frameRotationJacobian(const Model& model, const Data& data, FrameIndex frame,
                            Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  const DataImpl& d = prepare(model, data, frame, frame, "frameRotationJacobian", jacobian, 9);
   const ModelImpl& m = model.impl();
-  const DataImpl& d = kinematicsData(model, data);
-  detail::checkFrame(m, frame);
-  detail::checkShape("frameRotationJacobian", jacobian.rows(), jacobian.cols(), 9, m.nq);
   const Matrix3d R = detail::framePoseInBase(m, d, frame).R;
-  jacobian.setZero();
   for (int c = 0; c < 3; ++c)
     worldVectorJacobian(m, d, m.frames[frame].body, R.col(c), false, jacobian.middleRows<3>(3 * c));
 }
@@ -146,13 +150,10 @@ void frameRotationJacobian(const Model& model, const Data& data, FrameIndex fram
 void frameRotationHessian(const Model& model, const Data& data, FrameIndex frame,
                           const Eigen::Ref<const Eigen::VectorXd>& lambda,
                           Eigen::Ref<Eigen::MatrixXd> hessian) {
+  const DataImpl& d =
+      prepare(model, data, frame, frame, "frameRotationHessian", hessian, model.nq(), &lambda, 9);
   const ModelImpl& m = model.impl();
-  const DataImpl& d = kinematicsData(model, data);
-  detail::checkFrame(m, frame);
-  detail::checkShape("frameRotationHessian: lambda", lambda.size(), 1, 9, 1);
-  detail::checkShape("frameRotationHessian", hessian.rows(), hessian.cols(), m.nq, m.nq);
   const Matrix3d R = detail::framePoseInBase(m, d, frame).R;
-  hessian.setZero();
   for (int c = 0; c < 3; ++c)
     addWorldVectorHessian(m, d, m.frames[frame].body, R.col(c), false, lambda.segment<3>(3 * c),
                           hessian);
@@ -162,46 +163,32 @@ void frameRotationHessian(const Model& model, const Data& data, FrameIndex frame
 void relativePositionJacobian(const Model& model, const Data& data, FrameIndex a,
                               const Vector3d& point_in_a, FrameIndex b,
                               Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  const DataImpl& d = prepare(model, data, a, b, "relativePositionJacobian", jacobian, 3);
   const ModelImpl& m = model.impl();
-  const DataImpl& d = kinematicsData(model, data);
-  detail::checkFrame(m, a);
-  detail::checkFrame(m, b);
-  detail::checkShape("relativePositionJacobian", jacobian.rows(), jacobian.cols(), 3, m.nq);
   const Pose fa = detail::framePoseInBase(m, d, a);
-  const Pose fb = detail::framePoseInBase(m, d, b);
-  jacobian.setZero();
   relativeVectorJacobian(m, d, m.frames[a].body, fa.R * point_in_a + fa.p, true, m.frames[b].body,
-                         fb.R, jacobian);
+                         detail::framePoseInBase(m, d, b).R, jacobian);
 }
 
 void relativePositionHessian(const Model& model, const Data& data, FrameIndex a,
                              const Vector3d& point_in_a, FrameIndex b,
                              const Eigen::Ref<const Eigen::VectorXd>& lambda,
                              Eigen::Ref<Eigen::MatrixXd> hessian) {
+  const DataImpl& d =
+      prepare(model, data, a, b, "relativePositionHessian", hessian, model.nq(), &lambda, 3);
   const ModelImpl& m = model.impl();
-  const DataImpl& d = kinematicsData(model, data);
-  detail::checkFrame(m, a);
-  detail::checkFrame(m, b);
-  detail::checkShape("relativePositionHessian: lambda", lambda.size(), 1, 3, 1);
-  detail::checkShape("relativePositionHessian", hessian.rows(), hessian.cols(), m.nq, m.nq);
   const Pose fa = detail::framePoseInBase(m, d, a);
-  const Pose fb = detail::framePoseInBase(m, d, b);
-  hessian.setZero();
-  addRelativeVectorHessian(m, d, m.frames[a].body, fa.R * point_in_a + fa.p, true,
-                           m.frames[b].body, fb.R, lambda, hessian);
+  addRelativeVectorHessian(m, d, m.frames[a].body, fa.R * point_in_a + fa.p, true, m.frames[b].body,
+                           detail::framePoseInBase(m, d, b).R, lambda, hessian);
 }
 
 // --------------------------------------------------------------------- relative rotation
 void relativeRotationJacobian(const Model& model, const Data& data, FrameIndex a, FrameIndex b,
                               Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  const DataImpl& d = prepare(model, data, a, b, "relativeRotationJacobian", jacobian, 9);
   const ModelImpl& m = model.impl();
-  const DataImpl& d = kinematicsData(model, data);
-  detail::checkFrame(m, a);
-  detail::checkFrame(m, b);
-  detail::checkShape("relativeRotationJacobian", jacobian.rows(), jacobian.cols(), 9, m.nq);
   const Matrix3d Ra = detail::framePoseInBase(m, d, a).R;
   const Matrix3d Rb = detail::framePoseInBase(m, d, b).R;
-  jacobian.setZero();
   for (int c = 0; c < 3; ++c)
     relativeVectorJacobian(m, d, m.frames[a].body, Ra.col(c), false, m.frames[b].body, Rb,
                            jacobian.middleRows<3>(3 * c));
@@ -210,15 +197,11 @@ void relativeRotationJacobian(const Model& model, const Data& data, FrameIndex a
 void relativeRotationHessian(const Model& model, const Data& data, FrameIndex a, FrameIndex b,
                              const Eigen::Ref<const Eigen::VectorXd>& lambda,
                              Eigen::Ref<Eigen::MatrixXd> hessian) {
+  const DataImpl& d =
+      prepare(model, data, a, b, "relativeRotationHessian", hessian, model.nq(), &lambda, 9);
   const ModelImpl& m = model.impl();
-  const DataImpl& d = kinematicsData(model, data);
-  detail::checkFrame(m, a);
-  detail::checkFrame(m, b);
-  detail::checkShape("relativeRotationHessian: lambda", lambda.size(), 1, 9, 1);
-  detail::checkShape("relativeRotationHessian", hessian.rows(), hessian.cols(), m.nq, m.nq);
   const Matrix3d Ra = detail::framePoseInBase(m, d, a).R;
   const Matrix3d Rb = detail::framePoseInBase(m, d, b).R;
-  hessian.setZero();
   for (int c = 0; c < 3; ++c)
     addRelativeVectorHessian(m, d, m.frames[a].body, Ra.col(c), false, m.frames[b].body, Rb,
                              lambda.segment<3>(3 * c), hessian);

@@ -1,4 +1,6 @@
 // Model loading from URDF (urdfdom) and Model accessors.
+#include <urdf_parser/urdf_parser.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
@@ -7,7 +9,6 @@
 #include <limits>
 #include <set>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 
 #include "impl.hpp"
 
@@ -41,8 +42,8 @@ std::string closeMatches(const std::string& name, const std::vector<std::string>
   const std::size_t limit = std::max<std::size_t>(3, name.size() / 2);
   for (const auto& c : candidates) {
     const std::size_t d = editDistance(name, c);
-    const bool contains = !name.empty() && (c.find(name) != std::string::npos ||
-                                            name.find(c) != std::string::npos);
+    const bool contains =
+        !name.empty() && (c.find(name) != std::string::npos || name.find(c) != std::string::npos);
     if (d <= limit || contains) scored.emplace_back(contains ? std::min(d, limit) : d, c);
   }
   std::sort(scored.begin(), scored.end());
@@ -62,13 +63,20 @@ namespace {
 
 const char* typeName(int type) {
   switch (type) {
-    case urdf::Joint::REVOLUTE: return "revolute";
-    case urdf::Joint::CONTINUOUS: return "continuous";
-    case urdf::Joint::PRISMATIC: return "prismatic";
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    case urdf::Joint::FIXED: return "fixed";
-    default: return "unknown";
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
   }
 }
 
@@ -93,7 +101,7 @@ Pose jointMotion(JointType type, const Vector3d& axis, double value) {
 
 struct BodyAccumulator {
   double mass = 0.0;
-  Vector3d first_moment = Vector3d::Zero();  // body frame
+  Vector3d first_moment = Vector3d::Zero();    // body frame
   Matrix3d inertia_origin = Matrix3d::Zero();  // about the body origin, body axes
 };
 
@@ -111,7 +119,8 @@ class Builder {
     checkJoints();
     const std::string base = opt_.base_link.empty() ? urdf_->getRoot()->name : opt_.base_link;
     auto base_link = urdf_->getLink(base);
-    if (!base_link) fail(file_, "unknown base link '" + base + "'" + closeMatches(base, link_candidates_));
+    if (!base_link)
+      fail(file_, "unknown base link '" + base + "'" + closeMatches(base, link_candidates_));
     m->base_link = base;
     m->bodies.emplace_back();
     acc_.emplace_back();
@@ -150,8 +159,7 @@ class Builder {
         fail(file_, "controlled joint '" + name +
                         "' is fixed in the URDF; only revolute, continuous and prismatic "
                         "joints can be controlled");
-      if (t != urdf::Joint::REVOLUTE && t != urdf::Joint::CONTINUOUS &&
-          t != urdf::Joint::PRISMATIC)
+      if (t != urdf::Joint::REVOLUTE && t != urdf::Joint::CONTINUOUS && t != urdf::Joint::PRISMATIC)
         fail(file_, "controlled joint '" + name + "' has unsupported type '" + typeName(t) +
                         "'; supported: revolute, continuous (as revolute without limits), "
                         "prismatic");
@@ -167,8 +175,8 @@ class Builder {
         fail(file_, "unknown joint '" + name + "' in ModelOptions::locked_joint_positions" +
                         closeMatches(name, joint_candidates_));
       if (m_->joint_index.count(name))
-        fail(file_, "joint '" + name +
-                        "' is both controlled and in locked_joint_positions; remove one");
+        fail(file_,
+             "joint '" + name + "' is both controlled and in locked_joint_positions; remove one");
       if (joint->type == urdf::Joint::FIXED)
         fail(file_, "joint '" + name + "' in locked_joint_positions is fixed in the URDF");
       if (!std::isfinite(value))
@@ -207,7 +215,8 @@ class Builder {
       if (joint.get() == from) continue;
       const std::string& other_name = forward ? joint->child_link_name : joint->parent_link_name;
       auto other = urdf_->getLink(other_name);
-      if (!other) fail(file_, "joint '" + joint->name + "' refers to missing link '" + other_name + "'");
+      if (!other)
+        fail(file_, "joint '" + joint->name + "' refers to missing link '" + other_name + "'");
       traverse(*joint, forward, other, body, body_link);
     }
   }
@@ -215,8 +224,8 @@ class Builder {
   void traverse(const urdf::Joint& joint, bool forward, const urdf::LinkConstSharedPtr& other,
                 int body, const Pose& body_link) {
     const int t = joint.type;
-    if (t != urdf::Joint::FIXED && t != urdf::Joint::REVOLUTE &&
-        t != urdf::Joint::CONTINUOUS && t != urdf::Joint::PRISMATIC)
+    if (t != urdf::Joint::FIXED && t != urdf::Joint::REVOLUTE && t != urdf::Joint::CONTINUOUS &&
+        t != urdf::Joint::PRISMATIC)
       fail(file_, "joint '" + joint.name + "' has unsupported type '" + typeName(t) +
                       "' (floating and planar joints are not supported anywhere in the tree)");
     const Pose origin = toPose(joint.parent_to_joint_origin_transform);
@@ -224,8 +233,8 @@ class Builder {
       visit(other, &joint, body, body_link * (forward ? origin : origin.inverse()));
       return;
     }
-    const JointType type = t == urdf::Joint::PRISMATIC ? JointType::kPrismatic
-                                                       : JointType::kRevolute;
+    const JointType type =
+        t == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
     Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
     if (!(axis.norm() > 1e-12)) fail(file_, "joint '" + joint.name + "' has a zero axis");
     axis.normalize();
@@ -265,8 +274,8 @@ class Builder {
       total += a.mass;
       if (a.mass > 0.0) {
         b.com = a.first_moment / a.mass;
-        b.inertia = a.inertia_origin -
-                    a.mass * (b.com.squaredNorm() * Matrix3d::Identity() - b.com * b.com.transpose());
+        b.inertia = a.inertia_origin - a.mass * (b.com.squaredNorm() * Matrix3d::Identity() -
+                                                 b.com * b.com.transpose());
       }
     }
     m_->mass = total;
@@ -287,9 +296,8 @@ void checkShape(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::I
                 Eigen::Index want_cols) {
   if (rows == want_rows && cols == want_cols) return;
   std::ostringstream out;
-  out << "ocelot::robot: " << what << ": expected " << want_rows << " x " << want_cols
-      << ", got " << rows << " x " << cols
-      << " (hint: sizes follow nq = 7 + n, nv = 6 + n of the Model)";
+  out << "ocelot::robot: " << what << ": expected " << want_rows << " x " << want_cols << ", got "
+      << rows << " x " << cols << " (hint: sizes follow nq = 7 + n, nv = 6 + n of the Model)";
   throw ModelError(out.str());
 }
 
@@ -307,8 +315,7 @@ std::shared_ptr<const Model> loadModel(const ModelOptions& options) {
   const std::string& file = options.urdf_path;
   std::ifstream in(file, std::ios::binary);
   if (file.empty() || !in)
-    throw ModelError("ocelot::robot: cannot open URDF file '" + file +
-                     "' (missing or unreadable)");
+    throw ModelError("ocelot::robot: cannot open URDF file '" + file + "' (missing or unreadable)");
   std::stringstream buffer;
   buffer << in.rdbuf();
   urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(buffer.str());
@@ -322,17 +329,39 @@ std::shared_ptr<const Model> loadModel(const ModelOptions& options) {
 Model::Model(std::unique_ptr<detail::ModelImpl> impl) : impl_(std::move(impl)) {}
 Model::~Model() = default;
 
-int Model::nq() const { return impl_->nq; }
-int Model::nv() const { return impl_->nv; }
-int Model::numJoints() const { return impl_->n; }
-double Model::mass() const { return impl_->mass; }
-const std::string& Model::urdfPath() const { return impl_->urdf_path; }
-const std::string& Model::baseLink() const { return impl_->base_link; }
-const std::vector<std::string>& Model::jointNames() const { return impl_->joint_names; }
-const std::vector<double>& Model::jointLowerLimits() const { return impl_->lower; }
-const std::vector<double>& Model::jointUpperLimits() const { return impl_->upper; }
-const std::vector<double>& Model::jointVelocityLimits() const { return impl_->velocity; }
-int Model::numFrames() const { return static_cast<int>(impl_->frames.size()); }
+int Model::nq() const {
+  return impl_->nq;
+}
+int Model::nv() const {
+  return impl_->nv;
+}
+int Model::numJoints() const {
+  return impl_->n;
+}
+double Model::mass() const {
+  return impl_->mass;
+}
+const std::string& Model::urdfPath() const {
+  return impl_->urdf_path;
+}
+const std::string& Model::baseLink() const {
+  return impl_->base_link;
+}
+const std::vector<std::string>& Model::jointNames() const {
+  return impl_->joint_names;
+}
+const std::vector<double>& Model::jointLowerLimits() const {
+  return impl_->lower;
+}
+const std::vector<double>& Model::jointUpperLimits() const {
+  return impl_->upper;
+}
+const std::vector<double>& Model::jointVelocityLimits() const {
+  return impl_->velocity;
+}
+int Model::numFrames() const {
+  return static_cast<int>(impl_->frames.size());
+}
 
 int Model::jointIndex(const std::string& name) const {
   auto it = impl_->joint_index.find(name);
@@ -354,7 +383,9 @@ FrameIndex Model::frameIndex(const std::string& name) const {
   return it->second;
 }
 
-bool Model::hasFrame(const std::string& name) const { return impl_->frame_index.count(name) > 0; }
+bool Model::hasFrame(const std::string& name) const {
+  return impl_->frame_index.count(name) > 0;
+}
 
 const std::string& Model::frameName(FrameIndex frame) const {
   detail::checkFrame(*impl_, frame);

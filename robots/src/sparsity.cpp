@@ -39,8 +39,7 @@ Dependencies worldDependencies(const ModelImpl& m, FrameIndex frame, bool positi
   return dep;
 }
 
-Dependencies relativeDependencies(const ModelImpl& m, FrameIndex a, FrameIndex b,
-                                  bool position) {
+Dependencies relativeDependencies(const ModelImpl& m, FrameIndex a, FrameIndex b, bool position) {
   detail::checkFrame(m, a);
   detail::checkFrame(m, b);
   Dependencies dep;

@@ -25,18 +25,42 @@ void* allocateAligned(std::size_t size, std::align_val_t align) {
 }
 }  // namespace
 
-void* operator new(std::size_t size) { return allocate(size); }
-void* operator new[](std::size_t size) { return allocate(size); }
-void* operator new(std::size_t size, std::align_val_t a) { return allocateAligned(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) { return allocateAligned(size, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void* operator new(std::size_t size) {
+  return allocate(size);
+}
+void* operator new[](std::size_t size) {
+  return allocate(size);
+}
+void* operator new(std::size_t size, std::align_val_t a) {
+  return allocateAligned(size, a);
+}
+void* operator new[](std::size_t size, std::align_val_t a) {
+  return allocateAligned(size, a);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
 
 namespace ocelot::robot::test {
 namespace {
@@ -48,8 +72,16 @@ using Eigen::VectorXd;
 /// Output buffers of one full evaluation (allocated before counting starts).
 struct Buffers {
   explicit Buffers(const Model& m)
-      : J3(3, m.nq()), J9(9, m.nq()), Jh(6, m.nq() + m.nv()), H(m.nq(), m.nq()),
-        Hh(m.nq() + m.nv(), m.nq() + m.nv()), cmm(6, m.nv()), h(6), l3(3), l6(6), l9(9) {
+      : J3(3, m.nq()),
+        J9(9, m.nq()),
+        Jh(6, m.nq() + m.nv()),
+        H(m.nq(), m.nq()),
+        Hh(m.nq() + m.nv(), m.nq() + m.nv()),
+        cmm(6, m.nv()),
+        h(6),
+        l3(3),
+        l6(6),
+        l9(9) {
     l3.setConstant(0.3);
     l6.setConstant(-0.2);
     l9.setConstant(0.1);
@@ -119,10 +151,14 @@ TEST(Allocation, EvaluationDoesNotAllocate) {
   g_counting = true;
   const double sum = evaluateAll(*model, data, q, nu, a, b, buffers);
   g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0) << "heap allocations during evaluation (checksum " << sum << ")";
+  EXPECT_EQ(g_allocations.load(), 0)
+      << "heap allocations during evaluation (checksum " << sum << ")";
   // Sanity: the counter does see allocations.
   g_counting = true;
-  { auto* v = new std::vector<double>(10); delete v; }
+  {
+    auto* v = new std::vector<double>(10);
+    delete v;
+  }
   g_counting = false;
   EXPECT_GE(g_allocations.load(), 1);
 }

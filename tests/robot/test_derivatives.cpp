@@ -26,8 +26,8 @@ struct Function {
 struct ModelCase {
   std::string name;
   std::function<ModelOptions()> options;
-  std::vector<std::string> frames;                               // world functions
-  std::vector<std::pair<std::string, std::string>> relative;     // (a, b) pairs
+  std::vector<std::string> frames;                            // world functions
+  std::vector<std::pair<std::string, std::string>> relative;  // (a, b) pairs
 };
 
 /// Runs the stages needed for x.
@@ -41,8 +41,8 @@ std::vector<Function> registry(const std::shared_ptr<const Model>& model, const 
   const Model& m = *model;
   const int nq = m.nq();
   std::vector<Function> fs;
-  auto add = [&](std::string name, bool uses_nu, int rows, int cols, Dependencies deps,
-                 auto value, auto jac, auto hess) {
+  auto add = [&](std::string name, bool uses_nu, int rows, int cols, Dependencies deps, auto value,
+                 auto jac, auto hess) {
     Function f;
     f.name = std::move(name);
     f.uses_nu = uses_nu;
@@ -68,13 +68,15 @@ std::vector<Function> registry(const std::shared_ptr<const Model>& model, const 
   const Vector3d point(0.03, -0.02, 0.05);
   for (const auto& name : c.frames) {
     const FrameIndex f = m.frameIndex(name);
-    add("framePosition(" + name + ")", false, 3, nq, framePositionDependencies(m, f),
+    add(
+        "framePosition(" + name + ")", false, 3, nq, framePositionDependencies(m, f),
         [&m, f, point](const Data& d) { return framePosition(m, d, f, point); },
         [&m, f, point](const Data& d, MatrixXd& J) { framePositionJacobian(m, d, f, point, J); },
         [&m, f, point](const Data& d, const VectorXd& l, MatrixXd& H) {
           framePositionHessian(m, d, f, point, l, H);
         });
-    add("frameRotation(" + name + ")", false, 9, nq, frameRotationDependencies(m, f),
+    add(
+        "frameRotation(" + name + ")", false, 9, nq, frameRotationDependencies(m, f),
         [&m, f](const Data& d) { return VectorXd(frameRotation(m, d, f).reshaped()); },
         [&m, f](const Data& d, MatrixXd& J) { frameRotationJacobian(m, d, f, J); },
         [&m, f](const Data& d, const VectorXd& l, MatrixXd& H) {
@@ -83,7 +85,8 @@ std::vector<Function> registry(const std::shared_ptr<const Model>& model, const 
   }
   for (const auto& [na, nb] : c.relative) {
     const FrameIndex a = m.frameIndex(na), b = m.frameIndex(nb);
-    add("relativePosition(" + na + " in " + nb + ")", false, 3, nq,
+    add(
+        "relativePosition(" + na + " in " + nb + ")", false, 3, nq,
         relativePositionDependencies(m, a, b),
         [&m, a, b, point](const Data& d) { return relativePosition(m, d, a, point, b); },
         [&m, a, b, point](const Data& d, MatrixXd& J) {
@@ -92,7 +95,8 @@ std::vector<Function> registry(const std::shared_ptr<const Model>& model, const 
         [&m, a, b, point](const Data& d, const VectorXd& l, MatrixXd& H) {
           relativePositionHessian(m, d, a, point, b, l, H);
         });
-    add("relativeRotation(" + na + " in " + nb + ")", false, 9, nq,
+    add(
+        "relativeRotation(" + na + " in " + nb + ")", false, 9, nq,
         relativeRotationDependencies(m, a, b),
         [&m, a, b](const Data& d) { return VectorXd(relativeRotation(m, d, a, b).reshaped()); },
         [&m, a, b](const Data& d, MatrixXd& J) { relativeRotationJacobian(m, d, a, b, J); },
@@ -100,11 +104,13 @@ std::vector<Function> registry(const std::shared_ptr<const Model>& model, const 
           relativeRotationHessian(m, d, a, b, l, H);
         });
   }
-  add("centerOfMass", false, 3, nq, centerOfMassDependencies(m),
+  add(
+      "centerOfMass", false, 3, nq, centerOfMassDependencies(m),
       [&m](const Data& d) { return centerOfMass(m, d); },
       [&m](const Data& d, MatrixXd& J) { centerOfMassJacobian(m, d, J); },
       [&m](const Data& d, const VectorXd& l, MatrixXd& H) { centerOfMassHessian(m, d, l, H); });
-  add("centroidalMomentum", true, 6, nq + m.nv(), centroidalMomentumDependencies(m),
+  add(
+      "centroidalMomentum", true, 6, nq + m.nv(), centroidalMomentumDependencies(m),
       [&m](const Data& d) {
         VectorXd h(6);
         centroidalMomentum(m, d, h);
@@ -119,18 +125,19 @@ std::vector<Function> registry(const std::shared_ptr<const Model>& model, const 
 
 std::vector<ModelCase> modelCases() {
   std::vector<ModelCase> cases;
-  const std::vector<std::string> branchy_frames = {"sole", "arm_tip", "arm_wheel", "sensor",
-                                                   "slider", "trunk", "leg_c"};
+  const std::vector<std::string> branchy_frames = {"sole",   "arm_tip", "arm_wheel", "sensor",
+                                                   "slider", "trunk",   "leg_c"};
   const std::vector<std::pair<std::string, std::string>> branchy_pairs = {
       {"sole", "arm_tip"}, {"arm_tip", "sole"}, {"arm_wheel", "arm_tip"},
       {"trunk", "sole"},   {"sole", "leg_a"},   {"slider", "arm_c"}};
   cases.push_back({"branchy_base_trunk", [] { return branchyOptions("trunk"); }, branchy_frames,
                    branchy_pairs});
-  cases.push_back({"branchy_base_sole", [] { return branchyOptions("sole"); }, branchy_frames,
-                   branchy_pairs});
+  cases.push_back(
+      {"branchy_base_sole", [] { return branchyOptions("sole"); }, branchy_frames, branchy_pairs});
   cases.push_back({"branchy_base_arm_b", [] { return branchyOptions("arm_b"); }, branchy_frames,
                    branchy_pairs});
-  cases.push_back({"icub", icubOptions,
+  cases.push_back({"icub",
+                   icubOptions,
                    {"l_sole", "r_sole", "neck_2", "l_hand", "root_link", "chest"},
                    {{"l_sole", "r_sole"}, {"r_sole", "l_sole"}, {"l_hand", "l_sole"}}});
   return cases;
@@ -156,6 +163,22 @@ class Derivatives : public ::testing::TestWithParam<ModelCase> {
   VectorXd inputsOf(const Function& f, const VectorXd& x) const {
     return f.uses_nu ? x : VectorXd(x.head(model_->nq()));
   }
+  /// Runs check(function, inputs, description, rng) for every function at 3 seeded random
+  /// inputs with |rho| = 1 and 3 with |rho| = 1.3 (derivatives are in R^4).
+  template <class Check>
+  void forEachTrial(Check&& check) {
+    SeededRng rng;
+    for (double rho_norm : {1.0, 1.3}) {
+      for (int trial = 0; trial < 3; ++trial) {
+        const VectorXd xall = randomInput(rng, rho_norm);
+        for (const Function& f : functions_) {
+          const std::string where = f.name + " |rho|=" + std::to_string(rho_norm) + " trial " +
+                                    std::to_string(trial) + " seed " + std::to_string(rng.seed());
+          check(f, inputsOf(f, xall), where, rng);
+        }
+      }
+    }
+  }
 
   std::shared_ptr<const Model> model_;
   std::unique_ptr<Data> data_;
@@ -163,47 +186,34 @@ class Derivatives : public ::testing::TestWithParam<ModelCase> {
 };
 
 TEST_P(Derivatives, JacobianMatchesCentralDifferences) {
-  SeededRng rng;
   const double h = 1e-5;
-  for (double rho_norm : {1.0, 1.3}) {
-    for (int trial = 0; trial < 3; ++trial) {
-      const VectorXd xall = randomInput(rng, rho_norm);
-      for (const Function& f : functions_) {
-        const VectorXd x = inputsOf(f, xall);
-        const MatrixXd J = f.jacobian(*data_, x);
-        const MatrixXd Jfd =
-            centralDifference([&](const VectorXd& y) { return f.value(*data_, y); }, x, h);
-        const double tol = fdTolerance(h, f.value(*data_, x).cwiseAbs().maxCoeff() + J.cwiseAbs().maxCoeff());
-        EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), tol)
-            << f.name << " |rho|=" << rho_norm << " trial " << trial << " seed " << rng.seed()
-            << "\nanalytic\n" << J << "\nfinite differences\n" << Jfd;
-      }
-    }
-  }
+  forEachTrial([&](const Function& f, const VectorXd& x, const std::string& where, SeededRng&) {
+    const MatrixXd J = f.jacobian(*data_, x);
+    const MatrixXd Jfd =
+        centralDifference([&](const VectorXd& y) { return f.value(*data_, y); }, x, h);
+    const double tol =
+        fdTolerance(h, f.value(*data_, x).cwiseAbs().maxCoeff() + J.cwiseAbs().maxCoeff());
+    EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), tol) << where << "\nanalytic\n"
+                                                    << J << "\nfinite differences\n"
+                                                    << Jfd;
+  });
 }
 
 TEST_P(Derivatives, WeightedHessianMatchesCentralDifferencesOfJacobian) {
-  SeededRng rng;
   const double h = 1e-5;
-  for (double rho_norm : {1.0, 1.3}) {
-    for (int trial = 0; trial < 3; ++trial) {
-      const VectorXd xall = randomInput(rng, rho_norm);
-      for (const Function& f : functions_) {
-        const VectorXd x = inputsOf(f, xall);
-        const MatrixXd J = f.jacobian(*data_, x);
-        const VectorXd lambda = rng.uniformVector(static_cast<int>(J.rows()), -1.0, 1.0);
-        const MatrixXd H = f.hessian(*data_, x, lambda);
-        const MatrixXd Hfd = centralDifference(
-            [&](const VectorXd& y) { return VectorXd(f.jacobian(*data_, y).transpose() * lambda); },
-            x, h);
-        const double tol = fdTolerance(h, J.cwiseAbs().maxCoeff() + H.cwiseAbs().maxCoeff());
-        EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff(), tol)
-            << f.name << " |rho|=" << rho_norm << " trial " << trial << " seed " << rng.seed()
-            << "\nanalytic\n" << H << "\nfinite differences\n" << Hfd;
-        EXPECT_EQ((H - H.transpose()).cwiseAbs().maxCoeff(), 0.0) << f.name << " not symmetric";
-      }
-    }
-  }
+  forEachTrial([&](const Function& f, const VectorXd& x, const std::string& where, SeededRng& rng) {
+    const MatrixXd J = f.jacobian(*data_, x);
+    const VectorXd lambda = rng.uniformVector(static_cast<int>(J.rows()), -1.0, 1.0);
+    const MatrixXd H = f.hessian(*data_, x, lambda);
+    const MatrixXd Hfd = centralDifference(
+        [&](const VectorXd& y) { return VectorXd(f.jacobian(*data_, y).transpose() * lambda); }, x,
+        h);
+    const double tol = fdTolerance(h, J.cwiseAbs().maxCoeff() + H.cwiseAbs().maxCoeff());
+    EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff(), tol) << where << "\nanalytic\n"
+                                                    << H << "\nfinite differences\n"
+                                                    << Hfd;
+    EXPECT_EQ((H - H.transpose()).cwiseAbs().maxCoeff(), 0.0) << where << ": not symmetric";
+  });
 }
 
 TEST_P(Derivatives, QuaternionJacobianMatchesManifoldPerturbation) {
@@ -255,7 +265,8 @@ TEST_P(Derivatives, NonzerosLieInsideDeclaredPattern) {
     // (Not so for mass properties: a joint may move only a body symmetric about its axis.)
     if (f.name.rfind("frame", 0) == 0 || f.name.rfind("relative", 0) == 0) {
       for (int c : f.deps.jacobian)
-        EXPECT_GT(J.col(c).cwiseAbs().maxCoeff(), 0.0) << f.name << ": declared column " << c << " is zero";
+        EXPECT_GT(J.col(c).cwiseAbs().maxCoeff(), 0.0)
+            << f.name << ": declared column " << c << " is zero";
     }
   }
 }

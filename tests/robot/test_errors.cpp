@@ -1,9 +1,9 @@
 // Bad inputs: each error is a ModelError whose message names the file and the offending name.
+#include <gmock/gmock.h>
+
 #include <cmath>
 #include <fstream>
 #include <limits>
-
-#include <gmock/gmock.h>
 
 #include "test_support.hpp"
 
@@ -34,12 +34,13 @@ std::string writeTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
-const char* kInertial = R"(<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)";
+const char* kInertial =
+    R"(<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)";
 
 std::string twoLinkUrdf(const std::string& joint_type, bool with_mass = true) {
   const std::string inertial = with_mass ? kInertial : "";
-  return "<robot name=\"t\"><link name=\"a\">" + inertial + "</link><link name=\"b\">" +
-         inertial + "</link><joint name=\"j\" type=\"" + joint_type +
+  return "<robot name=\"t\"><link name=\"a\">" + inertial + "</link><link name=\"b\">" + inertial +
+         "</link><joint name=\"j\" type=\"" + joint_type +
          "\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/>"
          "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>";
 }
@@ -54,7 +55,8 @@ TEST(Errors, MissingFile) {
 TEST(Errors, MalformedUrdf) {
   ModelOptions o;
   o.urdf_path = writeTemp("malformed.urdf", "<robot name=\"x\"><link name=\"a\">");
-  EXPECT_THAT(errorOf([&] { loadModel(o); }), AllOf(HasSubstr(o.urdf_path), HasSubstr("malformed")));
+  EXPECT_THAT(errorOf([&] { loadModel(o); }),
+              AllOf(HasSubstr(o.urdf_path), HasSubstr("malformed")));
   o.urdf_path = writeTemp("not_urdf.urdf", "this is not xml at all");
   EXPECT_THAT(errorOf([&] { loadModel(o); }), HasSubstr("malformed"));
 }
@@ -77,10 +79,12 @@ TEST(Errors, UnknownNamesListCloseMatches) {
 
   const auto model = loadModel(branchyOptions());
   EXPECT_THAT(errorOf([&] { model->frameIndex("arm_tpi"); }),
-              AllOf(HasSubstr("unknown frame 'arm_tpi'"), HasSubstr("'arm_tip'"), HasSubstr(branchyPath())));
+              AllOf(HasSubstr("unknown frame 'arm_tpi'"), HasSubstr("'arm_tip'"),
+                    HasSubstr(branchyPath())));
   EXPECT_THAT(errorOf([&] { model->jointIndex("leg_lock"); }),
               AllOf(HasSubstr("'leg_lock' is not a controlled joint"), HasSubstr("'leg_1'")));
-  EXPECT_THAT(errorOf([&] { model->frameIndex("zzzzzzzzzzzzzzzzz"); }), HasSubstr("no close match"));
+  EXPECT_THAT(errorOf([&] { model->frameIndex("zzzzzzzzzzzzzzzzz"); }),
+              HasSubstr("no close match"));
 }
 
 TEST(Errors, FixedOrUnsupportedControlledJoint) {
@@ -113,15 +117,17 @@ TEST(Errors, ContinuousJointIsRevoluteWithoutLimits) {
 TEST(Errors, BadLockedJointAndDuplicates) {
   ModelOptions o = branchyOptions();
   o.locked_joint_positions["leg_1"] = 0.1;
-  EXPECT_THAT(errorOf([&] { loadModel(o); }),
-              AllOf(HasSubstr("'leg_1'"), HasSubstr("both controlled and in locked_joint_positions")));
+  EXPECT_THAT(
+      errorOf([&] { loadModel(o); }),
+      AllOf(HasSubstr("'leg_1'"), HasSubstr("both controlled and in locked_joint_positions")));
   o = branchyOptions();
   o.locked_joint_positions["leg_lok"] = 0.1;
   EXPECT_THAT(errorOf([&] { loadModel(o); }),
               AllOf(HasSubstr("unknown joint 'leg_lok'"), HasSubstr("'leg_lock'")));
   o = branchyOptions();
   o.locked_joint_positions["sole_fixed"] = 0.1;
-  EXPECT_THAT(errorOf([&] { loadModel(o); }), HasSubstr("'sole_fixed' in locked_joint_positions is fixed"));
+  EXPECT_THAT(errorOf([&] { loadModel(o); }),
+              HasSubstr("'sole_fixed' in locked_joint_positions is fixed"));
   o = branchyOptions();
   o.joints.push_back("arm_1");
   EXPECT_THAT(errorOf([&] { loadModel(o); }), HasSubstr("'arm_1' is listed twice"));
@@ -138,7 +144,8 @@ TEST(Errors, ZeroTotalMass) {
 TEST(Errors, NonFiniteInputsAreNamed) {
   const auto model = loadModel(branchyOptions());
   Data data(*model);
-  Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(model->neutralConfiguration().data(), model->nq());
+  Eigen::VectorXd q =
+      Eigen::Map<const Eigen::VectorXd>(model->neutralConfiguration().data(), model->nq());
   q[7 + model->jointIndex("arm_2")] = std::nan("");
   EXPECT_THAT(errorOf([&] { computeKinematics(*model, data, q); }),
               AllOf(HasSubstr("q[" + std::to_string(7 + model->jointIndex("arm_2")) + "]"),
@@ -161,12 +168,62 @@ TEST(Errors, SizeMismatchSaysExpectedAndGot) {
   Data data(*model);
   EXPECT_THAT(errorOf([&] { computeKinematics(*model, data, Eigen::VectorXd::Zero(5)); }),
               AllOf(HasSubstr("expected 15 x 1"), HasSubstr("got 5 x 1"), HasSubstr("hint")));
-  computeKinematics(*model, data, Eigen::Map<const Eigen::VectorXd>(model->neutralConfiguration().data(), model->nq()));
+  computeKinematics(
+      *model, data,
+      Eigen::Map<const Eigen::VectorXd>(model->neutralConfiguration().data(), model->nq()));
   Eigen::MatrixXd J(3, 14);
   EXPECT_THAT(errorOf([&] { framePositionJacobian(*model, data, 0, Eigen::Vector3d::Zero(), J); }),
-              AllOf(HasSubstr("framePositionJacobian"), HasSubstr("expected 3 x 15"), HasSubstr("got 3 x 14")));
-  EXPECT_THAT(errorOf([&] { framePosition(*model, data, 999); }), HasSubstr("frame index 999 out of range"));
+              AllOf(HasSubstr("framePositionJacobian"), HasSubstr("expected 3 x 15"),
+                    HasSubstr("got 3 x 14")));
+  EXPECT_THAT(errorOf([&] { framePosition(*model, data, 999); }),
+              HasSubstr("frame index 999 out of range"));
 }
+
+}  // namespace
+}  // namespace ocelot::robot::test
+
+namespace ocelot::robot::test {
+namespace {
+
+#ifndef NDEBUG
+TEST(CallOrderDeathTest, QueriesBeforeTheirStageAssertInDebugBuilds) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const auto model = loadModel(branchyOptions());
+  const Eigen::VectorXd q =
+      Eigen::Map<const Eigen::VectorXd>(model->neutralConfiguration().data(), model->nq());
+  EXPECT_DEATH(
+      {
+        Data data(*model);
+        framePosition(*model, data, 0);
+      },
+      "computeKinematics");
+  EXPECT_DEATH(
+      {
+        Data data(*model);
+        computeKinematics(*model, data, q);
+        centerOfMass(*model, data);
+      },
+      "computeCentroidal");
+  EXPECT_DEATH(
+      {
+        Data data(*model);
+        computeKinematics(*model, data, q);
+        computeCentroidal(*model, data);
+        computeMomentum(*model, data, Eigen::VectorXd::Zero(model->nv()));
+        computeKinematics(*model, data, q);  // new q: momentum is stale
+        Eigen::VectorXd h(6);
+        centroidalMomentum(*model, data, h);
+      },
+      "computeMomentum");
+  const auto other = loadModel(branchyOptions("sole"));
+  EXPECT_DEATH(
+      {
+        Data data(*other);
+        computeKinematics(*model, data, q);
+      },
+      "another Model");
+}
+#endif
 
 }  // namespace
 }  // namespace ocelot::robot::test

@@ -104,8 +104,8 @@ void recurse(const urdf::ModelInterface& u, const urdf::Link& link, const LinkPo
   }
 }
 
-std::map<std::string, LinkPose> directKinematics(const urdf::ModelInterface& u, const ModelOptions& o,
-                                                 const VectorXd& q) {
+std::map<std::string, LinkPose> directKinematics(const urdf::ModelInterface& u,
+                                                 const ModelOptions& o, const VectorXd& q) {
   std::map<std::string, double> values = o.locked_joint_positions;
   for (std::size_t j = 0; j < o.joints.size(); ++j) values[o.joints[j]] = q[7 + j];
   const Eigen::Quaterniond rho(q[3], q[4], q[5], q[6]);
@@ -117,9 +117,9 @@ std::map<std::string, LinkPose> directKinematics(const urdf::ModelInterface& u, 
 struct LinkMass {
   std::string link;
   double m;
-  Vector3d c;       // CoM in the link frame
-  Matrix3d R;       // inertial frame in the link frame
-  Matrix3d I;       // inertia about the CoM, inertial frame
+  Vector3d c;  // CoM in the link frame
+  Matrix3d R;  // inertial frame in the link frame
+  Matrix3d I;  // inertia about the CoM, inertial frame
 };
 
 std::vector<LinkMass> linkMasses(const urdf::ModelInterface& u) {
@@ -199,9 +199,13 @@ void checkAgainstDirectSum(const ModelOptions& o) {
   }
 }
 
-TEST(DirectSum, BranchyCenterOfMassAndMomentum) { checkAgainstDirectSum(branchyOptions("trunk")); }
+TEST(DirectSum, BranchyCenterOfMassAndMomentum) {
+  checkAgainstDirectSum(branchyOptions("trunk"));
+}
 
-TEST(DirectSum, ICubCenterOfMassAndMomentum) { checkAgainstDirectSum(icubOptions()); }
+TEST(DirectSum, ICubCenterOfMassAndMomentum) {
+  checkAgainstDirectSum(icubOptions());
+}
 
 TEST(Rerooting, ValuesDoNotDependOnTheChoiceOfBase) {
   // The same physical configuration described with base trunk and with base sole gives the
@@ -224,7 +228,8 @@ TEST(Rerooting, ValuesDoNotDependOnTheChoiceOfBase) {
     const Vector3d pb = relativePosition(*b, db, b->frameIndex(name), Vector3d(0.1, 0.2, 0.3), sb);
     EXPECT_LT((pa - pb).norm(), 1e-12) << name;
     // With base = sole at the origin, the world is the sole frame.
-    EXPECT_LT((framePosition(*b, db, b->frameIndex(name), Vector3d(0.1, 0.2, 0.3)) - pb).norm(), 1e-12);
+    EXPECT_LT((framePosition(*b, db, b->frameIndex(name), Vector3d(0.1, 0.2, 0.3)) - pb).norm(),
+              1e-12);
     const Matrix3d Ra = relativeRotation(*a, da, a->frameIndex(name), sa);
     EXPECT_LT((Ra - frameRotation(*b, db, b->frameIndex(name))).norm(), 1e-12) << name;
   }
@@ -250,8 +255,10 @@ TEST(LockedJoints, LockedValueIsFoldedIn) {
   computeKinematics(*b, db, qb);
   computeCentroidal(*a, da);
   computeCentroidal(*b, db);
-  EXPECT_LT((framePosition(*a, da, a->frameIndex("sole")) -
-             framePosition(*b, db, b->frameIndex("sole"))).norm(), 1e-12);
+  EXPECT_LT(
+      (framePosition(*a, da, a->frameIndex("sole")) - framePosition(*b, db, b->frameIndex("sole")))
+          .norm(),
+      1e-12);
   EXPECT_LT((centerOfMass(*a, da) - centerOfMass(*b, db)).norm(), 1e-12);
 }
 

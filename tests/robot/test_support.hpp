@@ -9,11 +9,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <ocelot/robot/model.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <ocelot/robot/model.hpp>
 
 namespace ocelot::robot::test {
 
@@ -23,18 +22,24 @@ inline std::string icubPath() {
   if (const char* env = std::getenv("OCELOT_ICUB_URDF")) return env;
   return std::string(OCELOT_SOURCE_DIR) + "/../shared/robots/iCubGazeboV2_5/model.urdf";
 }
-inline std::string lynxPath() { return std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/model.urdf"; }
-inline std::string branchyPath() { return std::string(OCELOT_ROBOT_TEST_DATA) + "/branchy.urdf"; }
-inline bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
+inline std::string lynxPath() {
+  return std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/model.urdf";
+}
+inline std::string branchyPath() {
+  return std::string(OCELOT_ROBOT_TEST_DATA) + "/branchy.urdf";
+}
+inline bool fileExists(const std::string& path) {
+  return std::ifstream(path).good();
+}
 
 /// The 23 joints of reference-settings.md, in the planner's order.
 inline std::vector<std::string> icubJoints() {
-  return {"torso_pitch",    "torso_roll",      "torso_yaw",      "l_shoulder_pitch",
-          "l_shoulder_roll", "l_shoulder_yaw", "l_elbow",        "r_shoulder_pitch",
-          "r_shoulder_roll", "r_shoulder_yaw", "r_elbow",        "l_hip_pitch",
-          "l_hip_roll",     "l_hip_yaw",       "l_knee",         "l_ankle_pitch",
-          "l_ankle_roll",   "r_hip_pitch",     "r_hip_roll",     "r_hip_yaw",
-          "r_knee",         "r_ankle_pitch",   "r_ankle_roll"};
+  return {"torso_pitch",     "torso_roll",     "torso_yaw",   "l_shoulder_pitch",
+          "l_shoulder_roll", "l_shoulder_yaw", "l_elbow",     "r_shoulder_pitch",
+          "r_shoulder_roll", "r_shoulder_yaw", "r_elbow",     "l_hip_pitch",
+          "l_hip_roll",      "l_hip_yaw",      "l_knee",      "l_ankle_pitch",
+          "l_ankle_roll",    "r_hip_pitch",    "r_hip_roll",  "r_hip_yaw",
+          "r_knee",          "r_ankle_pitch",  "r_ankle_roll"};
 }
 
 inline ModelOptions icubOptions() {
@@ -61,13 +66,16 @@ class SeededRng {
  public:
   explicit SeededRng(unsigned default_seed = 20240611u) {
     seed_ = default_seed;
-    if (const char* env = std::getenv("OCELOT_TEST_SEED")) seed_ = static_cast<unsigned>(std::stoul(env));
+    if (const char* env = std::getenv("OCELOT_TEST_SEED"))
+      seed_ = static_cast<unsigned>(std::stoul(env));
     gen_.seed(seed_);
     ::testing::Test::RecordProperty("seed", static_cast<int>(seed_));
     std::printf("[ seed     ] %u (set OCELOT_TEST_SEED to reproduce)\n", seed_);
   }
   unsigned seed() const { return seed_; }
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen_); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(gen_);
+  }
   Eigen::VectorXd uniformVector(int n, double lo, double hi) {
     Eigen::VectorXd v(n);
     for (int i = 0; i < n; ++i) v[i] = uniform(lo, hi);
@@ -94,8 +102,9 @@ class SeededRng {
 };
 
 /// Central difference of f: R^n -> R^m at x along every coordinate (columns).
-inline Eigen::MatrixXd centralDifference(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                                         const Eigen::VectorXd& x, double h) {
+inline Eigen::MatrixXd centralDifference(
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+    double h) {
   const Eigen::VectorXd f0 = f(x);
   Eigen::MatrixXd J(f0.size(), x.size());
   for (int i = 0; i < x.size(); ++i) {
@@ -118,7 +127,8 @@ inline Eigen::Vector4d quatRightExp(const Eigen::Vector4d& rho, const Eigen::Vec
   const double a = 0.5 * delta.norm();
   Eigen::Vector4d e;
   e[0] = std::cos(a);
-  e.tail<3>() = a > 0 ? Eigen::Vector3d(std::sin(a) / (2 * a) * delta) : Eigen::Vector3d(0.5 * delta);
+  e.tail<3>() =
+      a > 0 ? Eigen::Vector3d(std::sin(a) / (2 * a) * delta) : Eigen::Vector3d(0.5 * delta);
   Eigen::Vector4d r;
   r[0] = rho[0] * e[0] - rho.tail<3>().dot(e.tail<3>());
   r.tail<3>() = rho[0] * e.tail<3>() + e[0] * rho.tail<3>() + rho.tail<3>().cross(e.tail<3>());

@@ -33,7 +33,6 @@ Eigen::Vector3d relativePosition(const Model& model, const Data& data, FrameInde
 
 /// Rotation of frame `a` relative to frame `b`: R_b^T R_a (depends on s only; column-major
 /// when flattened).
-Eigen::Matrix3d relativeRotation(const Model& model, const Data& data, FrameIndex a,
-                                 FrameIndex b);
+Eigen::Matrix3d relativeRotation(const Model& model, const Data& data, FrameIndex a, FrameIndex b);
 
 }  // namespace ocelot::robot

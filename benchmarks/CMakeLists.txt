@@ -1,0 +1,12 @@
+# Benchmarks. Each block is guarded so that the others still configure without it; append
+# new targets below.
+
+# --- ocelot_robot: per-knot kinematics of the walking planner on iCub ---------------------
+find_package(benchmark QUIET)
+if(benchmark_FOUND AND TARGET ocelot_robot)
+  get_filename_component(OCELOT_BENCH_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
+  add_executable(bench_robot_kinematics robot_kinematics.cpp)
+  target_link_libraries(bench_robot_kinematics PRIVATE ocelot_robot benchmark::benchmark)
+  target_compile_definitions(bench_robot_kinematics PRIVATE
+    OCELOT_SOURCE_DIR="${OCELOT_BENCH_SOURCE_ROOT}")
+endif()
