@@ -155,7 +155,7 @@ void applyOptions(Ipopt::IpoptApplication& app, const Params& params) {
 
 // Debian's Ipopt 3.11 is built with MUMPS only; HSL (ma27, ma57, ma77, ma86,
 // ma97, mc19) and Pardiso are loaded at run time from libhsl.so / libpardiso.so
-// when present. Without them Ipopt fails every solve, and for ma77/ma86/ma97
+// when present. Without them Ipopt fails every solve, and for ma97 (seen here)
 // aborts the process, so refuse such a setting when the solver is built.
 void checkRuntimeLibraries(Ipopt::IpoptApplication& app, const Params& params) {
   const auto loadable = [](const char* library, std::string& error) {

@@ -90,6 +90,17 @@ TEST_F(IpoptTest, LimitedMemoryHessianSolvesHs071WithoutCallingHessian) {
   EXPECT_TRUE(makeSolver("ipopt")->capabilities().uses_exact_hessian);
 }
 
+TEST_F(IpoptTest, ExactHessianModeRefusesAnNlpWithoutHessian) {
+  Hs071 nlp;
+  nlp.exact_hessian = false;
+  const SolveResult r = makeSolver("ipopt")->solve(nlp, nullptr);
+  EXPECT_EQ(r.status, SolveStatus::Failed);
+  EXPECT_NE(r.message.find("limited-memory"), std::string::npos) << r.message;
+  EXPECT_EQ(nlp.objective_calls, 0);
+  expectOptimum(nlp, makeSolver("ipopt", "{hessian: limited-memory}")->solve(nlp, nullptr));
+  EXPECT_EQ(nlp.hessian_calls, 0);
+}
+
 TEST_F(IpoptTest, ExactHessianIsEvaluated) {
   auto solver = makeSolver("ipopt");
   Hs071 nlp;

@@ -45,6 +45,8 @@ class TestNlp : public SparseNlp {
   std::vector<double> x_star;
   // Bounds and start, set by each problem.
   std::vector<double> x_lower, x_upper, g_lower, g_upper, x0;
+  // Whether hessian() may be used (false: an NLP without second derivatives).
+  bool exact_hessian = true;
   // Evaluation counters.
   int objective_calls = 0, hessian_calls = 0;
   // Called at each objective evaluation (with its count), e.g. to request a stop.
@@ -62,7 +64,7 @@ class TestNlp : public SparseNlp {
     std::copy(g_upper.begin(), g_upper.end(), gu);
   }
   void initialGuess(double* x) const override { std::copy(x0.begin(), x0.end(), x); }
-  bool hasExactHessian() const override { return true; }
+  bool hasExactHessian() const override { return exact_hessian; }
 
   bool objective(const double* x, double& f) override {
     ++objective_calls;
