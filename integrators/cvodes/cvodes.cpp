@@ -9,7 +9,11 @@
 //
 // Everything CVODES needs (memory, vectors, matrix, linear solver) is created in
 // createData() and reused: each call re-initialises with CVodeReInit and
-// CVodeSensReInit.
+// CVodeSensReInit. createData() also runs one integration of xdot = 0 so that the
+// buffers CVODES allocates lazily in its first step exist before the first real
+// call. The KLU solver keeps its symbolic analysis and pivot order across calls
+// (CVODES would redo both at every re-initialisation): it refactors in place and
+// only factors afresh when KLU's condition estimate degrades.
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -28,6 +32,7 @@
 #include <vector>
 
 #include "../common/dynamics_view.hpp"
+#include "../common/example_config.hpp"
 #include "../common/sparse.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/plugin.hpp"
@@ -78,6 +83,9 @@ class CvodesIntegrator final : public Integrator {
                            void* user);
 
   void checkSetup(const char* call) const;
+  // KLU's initialize, which CVODES calls at every re-initialisation: keeps the
+  // analysis and factors once they exist.
+  static int keepKluFactorization(SUNLinearSolver ls);
   void integrate(const double* w, const IntervalContext& ctx, Data& data, bool sens) const;
   // z = [x, u(s), p] and the context at s.
   void knotAt(double s, const double* x, Data& data) const;
@@ -120,6 +128,8 @@ class CvodesIntegrator::Data final : public IntegratorData {
   KnotContext knot;
   std::exception_ptr error;
   char message[512] = {0};  // last CVODES error message
+  bool warm_up = false;     // callbacks return zeros: xdot = 0
+  std::vector<double> zero_w;
 };
 
 void CvodesIntegrator::setup(const ContinuousDynamics& dynamics) {
@@ -266,7 +276,27 @@ std::unique_ptr<IntegratorData> CvodesIntegrator::createData() const {
   check(CVodeSetSensErrCon(d->mem, opt_.sensitivity_error_control ? SUNTRUE : SUNFALSE),
         "CVodeSetSensErrCon");
   check(CVodeSensToggleOff(d->mem), "CVodeSensToggleOff");
+  if (sparse_) d->ls->ops->initialize = &CvodesIntegrator::keepKluFactorization;
+
+  // One integration of xdot = 0, states and sensitivities, allocates what CVODES
+  // allocates in its first step.
+  d->zero_w.assign(interval_.size(), 0.0);
+  d->warm_up = true;
+  integrate(d->zero_w.data(), IntervalContext{}, *d, true);
+  d->warm_up = false;
+  if (sparse_) {
+    // Factor afresh at the first real matrix (its pivot order is kept after that).
+    static_cast<SUNLinearSolverContent_KLU>(d->ls->content)->first_factorize = 1;
+  }
   return d;
+}
+
+int CvodesIntegrator::keepKluFactorization(SUNLinearSolver ls) {
+  auto* content = static_cast<SUNLinearSolverContent_KLU>(ls->content);
+  if (content->symbolic == nullptr || content->numeric == nullptr)
+    return SUNLinSolInitialize_KLU(ls);
+  content->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
 }
 
 void CvodesIntegrator::knotAt(double s, const double* x, Data& d) const {
@@ -282,6 +312,10 @@ int CvodesIntegrator::rhs(realtype s, N_Vector y, N_Vector ydot, void* user) {
   Data& d = *static_cast<Data*>(user);
   const CvodesIntegrator& self = *d.self;
   try {
+    if (d.warm_up) {
+      N_VConst(0.0, ydot);
+      return 0;
+    }
     const int nx = self.interval_.nx;
     const double h = d.w[self.interval_.h()];
     self.knotAt(s, NV_DATA_S(y), d);
@@ -306,7 +340,10 @@ int CvodesIntegrator::jacobian(realtype s, N_Vector y, N_Vector, SUNMatrix J, vo
     const int nx = self.interval_.nx;
     const double h = d.w[self.interval_.h()];
     self.knotAt(s, NV_DATA_S(y), d);
-    self.view_.evalJacobian(d.z.data(), d.knot, *d.dyn, d.scratch.data(), d.fz.data());
+    if (d.warm_up)
+      std::fill(d.fz.begin(), d.fz.end(), 0.0);
+    else
+      self.view_.evalJacobian(d.z.data(), d.knot, *d.dyn, d.scratch.data(), d.fz.data());
     if (self.sparse_) {
       const SparsePattern& p = self.jx_csc_;
       sunindextype* colptr = SM_INDEXPTRS_S(J);
@@ -339,6 +376,10 @@ int CvodesIntegrator::sensitivityRhs(int ns, realtype s, N_Vector y, N_Vector yd
   Data& d = *static_cast<Data*>(user);
   const CvodesIntegrator& self = *d.self;
   try {
+    if (d.warm_up) {
+      for (int j = 0; j < ns; ++j) N_VConst(0.0, ysdot[j]);
+      return 0;
+    }
     const IntervalLayout& L = self.interval_;
     const int nx = L.nx, nu = L.nu;
     const double h = d.w[L.h()];
@@ -519,5 +560,6 @@ OCELOT_PLUGIN(registrar) {
       [](const ocelot::BuildContext&, const ocelot::Params& params) {
         return std::make_shared<ocelot::integrators::CvodesIntegrator>(
             ocelot::integrators::optionsFrom(params));
-      });
+      },
+      ocelot::integrators::exampleConfig("cvodes", false));
 }

@@ -2,6 +2,7 @@
 //   d = x1 - x0 - h f(x0, u0, p, t0).
 #include <memory>
 
+#include "../common/example_config.hpp"
 #include "../common/stage_integrator.hpp"
 #include "ocelot/plugin.hpp"
 
@@ -19,7 +20,9 @@ ocelot::integrators::StageScheme eulerScheme() {
 OCELOT_PLUGIN(registrar) {
   registrar.addIntegrator(
       "euler", "Explicit Euler, first order, control held at u0 over the interval",
-      ocelot::Schema{}, [](const ocelot::BuildContext&, const ocelot::Params&) {
+      ocelot::Schema{},
+      [](const ocelot::BuildContext&, const ocelot::Params&) {
         return std::make_shared<ocelot::integrators::StageIntegrator>(eulerScheme());
-      });
+      },
+      ocelot::integrators::exampleConfig("euler", true));
 }

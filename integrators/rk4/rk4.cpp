@@ -5,6 +5,7 @@
 // adjoint (see ../common/stage_integrator.hpp).
 #include <memory>
 
+#include "../common/example_config.hpp"
 #include "../common/stage_integrator.hpp"
 #include "ocelot/plugin.hpp"
 
@@ -25,7 +26,9 @@ OCELOT_PLUGIN(registrar) {
       "rk4",
       "Classic explicit Runge-Kutta, fourth order, control linear between u0 and u1, exact "
       "sparse Hessian",
-      ocelot::Schema{}, [](const ocelot::BuildContext&, const ocelot::Params&) {
+      ocelot::Schema{},
+      [](const ocelot::BuildContext&, const ocelot::Params&) {
         return std::make_shared<ocelot::integrators::StageIntegrator>(rk4Scheme());
-      });
+      },
+      ocelot::integrators::exampleConfig("rk4", true));
 }
