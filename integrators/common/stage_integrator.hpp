@@ -19,6 +19,9 @@
 //
 // Every pattern is fixed in setup() from boolean products of f's patterns; the
 // evaluation calls only touch the workspaces allocated in createData().
+//
+// The dynamics interface has no df/dt: derivatives w.r.t. h treat the stage times
+// t0 + c_j h as constants (exact for autonomous f).
 #include <memory>
 #include <string>
 #include <vector>
