@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <limits>
+#include <utility>
 
 #include "ocelot/error.hpp"
 #include "ocelot/params.hpp"
@@ -168,6 +169,13 @@ Mismatch compare(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& numeric
       }
     }
   return m;
+}
+
+std::string patternNote(const Sparsity& pattern, int row, int col, bool lower_triangle) {
+  if (lower_triangle && col > row) std::swap(row, col);
+  for (int k = 0; k < pattern.nnz(); ++k)
+    if (pattern.rows[k] == row && pattern.cols[k] == col) return "declared";
+  return "outside the declared pattern";
 }
 
 std::vector<double> solveInterval(const Integrator& integ, IntegratorData& data,

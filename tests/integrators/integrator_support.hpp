@@ -65,6 +65,9 @@ struct Mismatch {
   double analytic = 0.0, numeric = 0.0;
 };
 Mismatch compare(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& numeric);
+// "declared" or "outside the declared pattern", for failure messages; a Hessian
+// pattern is looked up in its lower triangle.
+std::string patternNote(const Sparsity& pattern, int row, int col, bool lower_triangle);
 
 // Solve d(x0, u0, x1, u1, p, h) = 0 for x1 by Newton's method (from x1 = x0).
 std::vector<double> solveInterval(const Integrator& integ, IntegratorData& data,

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <ostream>
 #include <random>
 
 #include "integrator_support.hpp"
@@ -30,6 +31,8 @@ std::vector<System> systems() {
   };
 }
 
+void PrintTo(const System& s, std::ostream* os) { *os << s.name; }
+
 class Derivatives : public ::testing::TestWithParam<System> {};
 
 TEST_P(Derivatives, MatchFiniteDifferencesForEveryIntegrator) {
@@ -54,7 +57,8 @@ TEST_P(Derivatives, MatchFiniteDifferencesForEveryIntegrator) {
       const Mismatch j =
           compare(denseJacobian(*integ, *data, w, ctx), fdJacobian(*integ, *data, w, ctx, jstep));
       EXPECT_LE(j.error, jtol) << "Jacobian (" << j.row << ", " << j.col << "): analytic "
-                               << j.analytic << ", finite differences " << j.numeric;
+                               << j.analytic << ", finite differences " << j.numeric << ", "
+                               << patternNote(integ->defectJacobianSparsity(), j.row, j.col, false);
       if (!integ->providesExactHessian()) continue;
       std::vector<double> lambda(L.nx);
       std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -64,7 +68,8 @@ TEST_P(Derivatives, MatchFiniteDifferencesForEveryIntegrator) {
                                  fdHessian(*integ, *data, w, ctx, lambda, hstep));
       EXPECT_LE(h.error, fdTolerance(hstep, 0.0))
           << "Hessian (" << h.row << ", " << h.col << "): analytic " << h.analytic
-          << ", finite differences " << h.numeric;
+          << ", finite differences " << h.numeric << ", "
+          << patternNote(integ->defectHessianSparsity(), h.row, h.col, true);
     }
   }
 }
@@ -119,7 +124,8 @@ TEST(DerivativesLarge, ChainOfWalkingSize) {
         compare(denseJacobian(*integ, *data, w, ctx), fdJacobian(*integ, *data, w, ctx, jstep));
     EXPECT_LE(j.error, fdTolerance(jstep, adaptive ? 1e-9 : 0.0))
         << "Jacobian (" << j.row << ", " << j.col << "): analytic " << j.analytic
-        << ", finite differences " << j.numeric;
+        << ", finite differences " << j.numeric << ", "
+        << patternNote(integ->defectJacobianSparsity(), j.row, j.col, false);
     if (adaptive) continue;
     std::vector<double> lambda(L.nx);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -128,7 +134,8 @@ TEST(DerivativesLarge, ChainOfWalkingSize) {
                                fdHessian(*integ, *data, w, ctx, lambda, 1e-5));
     EXPECT_LE(h.error, fdTolerance(1e-5, 0.0))
         << "Hessian (" << h.row << ", " << h.col << "): analytic " << h.analytic
-        << ", finite differences " << h.numeric;
+        << ", finite differences " << h.numeric << ", "
+        << patternNote(integ->defectHessianSparsity(), h.row, h.col, true);
   }
 }
 

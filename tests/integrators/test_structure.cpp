@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <random>
 #include <set>
 #include <utility>
@@ -108,6 +109,32 @@ TEST(Errors, CvodesReportsAFailedIntegration) {
   EXPECT_NEAR(d, 0.1 - 0.1 / (1.0 - 0.1 * 0.5), 1e-7);
 }
 #endif
+
+// An exception thrown by the dynamics reaches the caller unchanged, also from
+// inside CVODES' callbacks, and the data stays usable.
+TEST(Errors, DynamicsExceptionsPropagate) {
+  const auto dyn =
+      makeAdDynamics("fragile", 1, 0, 0, [](const auto* z, const KnotContext&, auto* xd) {
+        if (ad::value(z[0]) > 2.0) throw EvaluationError("fragile: state above 2");
+        xd[0] = z[0];
+      });
+  for (const std::string& name : integratorNames()) {
+    SCOPED_TRACE(name);
+    auto [integ, data] = prepare(name, *dyn);
+    const std::vector<double> bad = {3.0, 3.0, 0.1}, good = {1.0, 1.1, 0.1};
+    std::vector<double> d(1), jac(integ->defectJacobianSparsity().nnz());
+    try {
+      integ->defect(bad.data(), intervalContext(0.0, 0.1), *data, d.data());
+      FAIL() << "no exception";
+    } catch (const EvaluationError& e) {
+      EXPECT_STREQ(e.what(), "fragile: state above 2");
+    }
+    EXPECT_THROW(integ->defectJacobian(bad.data(), intervalContext(0.0, 0.1), *data, jac.data()),
+                 EvaluationError);
+    integ->defect(good.data(), intervalContext(0.0, 0.1), *data, d.data());
+    EXPECT_NEAR(d[0], 1.1 - std::exp(0.1), 0.01);
+  }
+}
 
 TEST(Errors, UseBeforeSetupIsExplained) {
   for (const std::string& name : integratorNames()) {
