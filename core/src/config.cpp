@@ -127,8 +127,6 @@ YAML::Node seq(const Config& c, const YAML::Node& root, const std::string& key) 
 }  // namespace
 
 Config loadConfig(const std::string& path) {
-  Config c;
-  c.file = path;
   std::error_code ec;
   if (!fs::exists(path, ec)) throw ConfigError(path + ": config file does not exist");
   if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a config file");
@@ -136,15 +134,22 @@ Config loadConfig(const std::string& path) {
   if (!in) throw ConfigError(path + ": config file cannot be read (permissions?)");
   std::stringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) throw ConfigError(path + ": config file cannot be read");
+  return parseConfig(ss.str(), path, fs::absolute(fs::path(path)).parent_path().string());
+}
+
+Config parseConfig(const std::string& text, const std::string& name, const std::string& dir) {
+  Config c;
+  c.file = name;
+  c.dir = dir;
   try {
-    c.root = YAML::Load(ss.str());
+    c.root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
   }
   if (!c.root || !c.root.IsMap())
-    throw ConfigError(path + ": not a YAML mapping of config sections");
-  c.dir = fs::absolute(fs::path(path)).parent_path().string();
+    throw ConfigError(name + ": not a YAML mapping of config sections");
   return c;
 }
 

@@ -36,9 +36,12 @@ struct Collector {
   }
 };
 
-double relErr(double a, double b) {
-  return std::abs(a - b) / std::max(1.0, std::abs(b));
+// Relative error after discounting the finite difference's rounding noise,
+// which grows with the magnitude of the differenced values.
+double relErr(double a, double b, double noise) {
+  return std::max(0.0, std::abs(a - b) - noise) / std::max(1.0, std::abs(b));
 }
+constexpr double kEps = 2.2e-16;
 
 // Generic check of a vector function given callbacks; shared by knot functions
 // and integrators (same mathematics, different call shapes).
@@ -89,6 +92,7 @@ void checkOne(const Callbacks& cb, const std::string& owner, const std::string& 
       cb.eval(zp.data(), fm.data());
       for (int r = 0; r < m; ++r) {
         const double num = (fp[r] - fm[r]) / (2 * h);
+        const double noise = 100 * kEps * std::max(std::abs(fp[r]), std::abs(fm[r])) / h;
         const bool declared = jac_declared[static_cast<size_t>(r) * n + c];
         CheckEntry e{owner,
                      fname,
@@ -96,8 +100,8 @@ void checkOne(const Callbacks& cb, const std::string& owner, const std::string& 
                      "row '" + cb.row_name(r) + "', variable " + cb.col_name(c),
                      J(r, c),
                      num,
-                     relErr(J(r, c), num)};
-        if (!declared && std::abs(num) <= col.tolerance) continue;
+                     relErr(J(r, c), num, noise)};
+        if (!declared && std::max(0.0, std::abs(num) - noise) <= col.tolerance) continue;
         col.consider(std::move(e));
       }
     }
@@ -118,8 +122,12 @@ void checkOne(const Callbacks& cb, const std::string& owner, const std::string& 
       zp[c] = z[c] - h;
       denseJacobian(cb, zp.data(), Jm, buf);
       for (int r = c; r < n; ++r) {
-        double num = 0;
-        for (int i = 0; i < m; ++i) num += w[i] * (Jp(i, r) - Jm(i, r)) / (2 * h);
+        double num = 0, scale = 0;
+        for (int i = 0; i < m; ++i) {
+          num += w[i] * (Jp(i, r) - Jm(i, r)) / (2 * h);
+          scale += std::abs(w[i]) * std::max(std::abs(Jp(i, r)), std::abs(Jm(i, r)));
+        }
+        const double noise = 100 * kEps * scale / h;
         const bool declared = hes_declared[static_cast<size_t>(r) * n + c];
         CheckEntry e{owner,
                      fname,
@@ -127,8 +135,8 @@ void checkOne(const Callbacks& cb, const std::string& owner, const std::string& 
                      "variables " + cb.col_name(r) + " x " + cb.col_name(c),
                      H(r, c),
                      num,
-                     relErr(H(r, c), num)};
-        if (!declared && std::abs(num) <= col.tolerance) continue;
+                     relErr(H(r, c), num, noise)};
+        if (!declared && std::max(0.0, std::abs(num) - noise) <= col.tolerance) continue;
         col.consider(std::move(e));
       }
     }

@@ -123,8 +123,8 @@ std::string closestMatch(const std::string& word, const std::vector<std::string>
       best = c;
     }
   }
-  // Accept up to a third of the word's length in edits (at least 2).
-  if (best_d == std::string::npos || best_d > std::max<size_t>(2, word.size() / 3)) return "";
+  // Accept up to half of the word's length in edits (at least 2).
+  if (best_d == std::string::npos || best_d > std::max<size_t>(2, word.size() / 2)) return "";
   return best;
 }
 
@@ -216,6 +216,14 @@ void checkType(const ParamSpec& spec, const YAML::Node& n, const std::string& fi
       }
       break;
     case ParamType::DoubleList:
+      if (n.IsScalar()) {  // a single number stands for a one-element list
+        if (!parseDouble(n, d)) wrong(describe());
+        checkNumber(spec, d, n, file, context);
+        if (spec.list_size && *spec.list_size != 1)
+          failAt(n, file, context, spec.name,
+                 "expected " + std::to_string(*spec.list_size) + " elements, got 1");
+        break;
+      }
       if (!n.IsSequence()) wrong(describe());
       for (const auto& e : n) {
         if (!parseDouble(e, d)) failAt(e, file, context, spec.name, "list element is not a number");

@@ -148,8 +148,10 @@ const PluginClass& PluginRegistry::get(PluginKind kind, const std::string& name,
                       pluginKindName(kind) + " plugins: " + (list.empty() ? "none" : list));
   }
   if (it->second.kind != kind)
-    throw PluginError(prefix + "plugin '" + name + "' is a " + pluginKindName(it->second.kind) +
-                      " plugin and cannot be used as a " + pluginKindName(kind));
+    throw PluginError(prefix + "plugin '" + name + "' is " +
+                      (pluginKindName(it->second.kind)[0] == 'i' ? "an " : "a ") +
+                      pluginKindName(it->second.kind) + " plugin and cannot be used as a " +
+                      pluginKindName(kind));
   return it->second;
 }
 

@@ -692,10 +692,22 @@ OCELOT_PLUGIN(registrar) {
   registrar.addTranscription(
       "multiple_shooting",
       "Direct multiple shooting with a fixed step; sparse Jacobian and exact Lagrangian Hessian",
-      schema, [](const BuildContext&, const Params& p) {
+      schema,
+      [](const BuildContext&, const Params& p) {
         return std::make_shared<MultipleShooting>(p.getString("quadrature") == "trapezoidal"
                                                       ? Quadrature::Trapezoidal
                                                       : Quadrature::LeftRectangle,
                                                   p.getString("shift_extrapolation") == "linear");
-      });
+      },
+      R"(
+horizon: {intervals: 10, final_time: 1.0}
+dynamics: [{plugin: double_integrator}]
+initial_state: {position: [0], velocity: [0]}
+constraints:
+  - {plugin: fix_value, variable: position, value: [1]}
+costs: [{plugin: quadratic, variable: acceleration, weights: [2]}]
+integrator: {plugin: trapezoidal}
+transcription: {plugin: multiple_shooting, quadrature: trapezoidal}
+solver: {plugin: ipopt}
+)");
 }

@@ -21,6 +21,8 @@ struct Config {
 
 // Throws ConfigError for a missing, unreadable or malformed file.
 Config loadConfig(const std::string& path);
+// Parse config text; `name` is used in messages, `dir` resolves relative paths.
+Config parseConfig(const std::string& text, const std::string& name, const std::string& dir);
 // Apply "a.b.c=value" (value parsed as YAML). Throws on malformed overrides.
 void applyOverride(Config& config, const std::string& assignment);
 

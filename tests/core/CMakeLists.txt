@@ -1,0 +1,25 @@
+# Test-only plugins, kept out of the real plugin directory.
+set(test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+foreach(p dup_a dup_b bad_abi)
+  add_library(ocelot_test_${p} MODULE fixtures/${p}.cpp)
+  target_link_libraries(ocelot_test_${p} PRIVATE ocelot_core)
+  set_target_properties(ocelot_test_${p} PROPERTIES PREFIX "lib" OUTPUT_NAME ocelot_test_${p}
+    LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir}/${p})
+endforeach()
+
+add_executable(core_tests
+  test_params.cpp
+  test_config.cpp
+  test_registry.cpp
+  test_autodiff.cpp
+  test_derivative_check.cpp
+  test_all_plugins.cpp
+  test_examples.cpp
+  test_cli.cpp)
+target_link_libraries(core_tests PRIVATE ocelot_core GTest::gtest_main)
+target_compile_definitions(core_tests PRIVATE
+  OCELOT_TEST_PLUGIN_DIR="${test_plugin_dir}"
+  OCELOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  OCELOT_CLI="$<TARGET_FILE:ocelot_cli>")
+add_dependencies(core_tests ocelot_test_dup_a ocelot_test_dup_b ocelot_test_bad_abi ocelot_cli)
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)

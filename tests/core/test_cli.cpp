@@ -1,0 +1,112 @@
+// The command-line tool, run as a user would.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(OCELOT_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+std::string example(const std::string& f) {
+  return std::string(OCELOT_SOURCE_DIR) + "/examples/" + f;
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(Cli, HelpForEveryCommand) {
+  EXPECT_EQ(run("--help").code, 0);
+  for (const char* c : {"plugins", "validate", "run", "check"}) {
+    Result r = run(std::string(c) + " --help");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find("usage: ocelot"), std::string::npos) << r.out;
+  }
+  Result bad = run("frobnicate");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("unknown command 'frobnicate'"), std::string::npos);
+}
+
+TEST(Cli, PluginsListsEveryPluginWithSchema) {
+  Result r = run("plugins --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* s :
+       {"\"kind\": \"transcription\"", "\"name\": \"multiple_shooting\"",
+        "\"library\": ", "\"description\": ", "\"parameters\": [", "\"name\": \"quadrature\""})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+  Result text = run("plugins");
+  EXPECT_NE(text.out.find("multiple_shooting"), std::string::npos);
+}
+
+TEST(Cli, ConfigReferenceIsUpToDate) {
+  Result r = run("plugins --markdown");
+  ASSERT_EQ(r.code, 0);
+  const std::string committed =
+      readFile(fs::path(OCELOT_SOURCE_DIR) / "docs" / "config-reference.md");
+  EXPECT_TRUE(committed == r.out)
+      << "docs/config-reference.md is stale: regenerate it with\n"
+         "  build/bin/ocelot plugins --markdown > docs/config-reference.md";
+}
+
+TEST(Cli, ValidateAndSetOverride) {
+  Result r = run("validate " + example("double_integrator.yaml") + " --set horizon.intervals=10");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("11 knots"), std::string::npos) << r.out;
+  Result missing = run("validate /nonexistent.yaml");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.out.find("does not exist"), std::string::npos);
+  Result badset =
+      run("validate " + example("double_integrator.yaml") + " --set solver.plugin=ipop");
+  EXPECT_EQ(badset.code, 1);
+  EXPECT_NE(badset.out.find("did you mean 'ipopt'"), std::string::npos) << badset.out;
+}
+
+TEST(Cli, RunWritesSummaryAndTrajectory) {
+  const fs::path dir = fs::temp_directory_path() / "ocelot_cli_run";
+  fs::remove_all(dir);
+  Result r = run("run " + example("double_integrator.yaml") + " --output " + dir.string() +
+                 " --set horizon.intervals=20");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string summary = readFile(dir / "summary.json");
+  for (const char* k : {"\"status\": \"success\"", "\"objective\"", "\"solver_iterations\"",
+                        "\"solve_time_s\"", "\"max_constraint_violation\""})
+    EXPECT_NE(summary.find(k), std::string::npos) << k << "\n" << summary;
+  std::ifstream csv(dir / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "time,position,velocity,acceleration");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 21);
+}
+
+TEST(Cli, CheckPassesOnAnExample) {
+  Result r = run("check " + example("goddard.yaml") + " --set horizon.intervals=10 --seed 5");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("seed 5"), std::string::npos);
+  EXPECT_NE(r.out.find("PASSED"), std::string::npos) << r.out;
+}

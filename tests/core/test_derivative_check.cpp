@@ -1,0 +1,90 @@
+#include "ocelot/autodiff.hpp"
+#include "ocelot/derivative_check.hpp"
+#include "test_support.hpp"
+
+using namespace ocelot;
+
+namespace {
+
+// A function whose hand-written Jacobian is wrong in one entry, or misses a
+// nonzero in its declared sparsity.
+class Faulty final : public KnotFunction {
+ public:
+  enum class Fault { None, WrongValue, MissingSparsity, WrongHessian };
+  explicit Faulty(Fault f) : fault_(f) {
+    jac_.add(0, 0);
+    jac_.add(1, 1);
+    if (fault_ != Fault::MissingSparsity) jac_.add(1, 0);
+    hes_.add(0, 0);
+    hes_.add(1, 0);
+  }
+  std::string name() const override { return "faulty"; }
+  std::vector<FunctionInput> inputs() const override { return {{"q", 2}}; }
+  int outputSize() const override { return 2; }
+  std::string outputName(int r) const override { return r == 0 ? "square" : "product"; }
+  const Sparsity& jacobianSparsity() const override { return jac_; }
+  const Sparsity& hessianSparsity() const override { return hes_; }
+  // out = [q0^2, q0 q1]
+  void evaluate(const double* z, const KnotContext&, FunctionData*, double* out) const override {
+    out[0] = z[0] * z[0];
+    out[1] = z[0] * z[1];
+  }
+  void jacobian(const double* z, const KnotContext&, FunctionData*, double* v) const override {
+    v[0] = 2 * z[0];
+    v[1] = fault_ == Fault::WrongValue ? 1.5 * z[0] : z[0];
+    if (fault_ != Fault::MissingSparsity) v[2] = z[1];
+  }
+  void hessian(const double*, const KnotContext&, FunctionData*, const double* w,
+               double* v) const override {
+    v[0] = 2 * w[0];
+    v[1] = fault_ == Fault::WrongHessian ? 0.0 : w[1];
+  }
+
+ private:
+  Fault fault_;
+  Sparsity jac_, hes_;
+};
+
+CheckReport run(Faulty::Fault f) {
+  Faulty fn(f);
+  CheckOptions opt;
+  opt.seed = 3;
+  std::cout << "seed " << opt.seed << "\n";
+  return checkFunction(fn, {"q_0", "q_1"}, "my_plugin", {0.3, -0.7}, KnotContext{}, opt);
+}
+
+}  // namespace
+
+TEST(DerivativeCheck, PassesOnCorrectDerivatives) {
+  CheckReport r = run(Faulty::Fault::None);
+  EXPECT_TRUE(r.passed) << r.summary();
+  EXPECT_EQ(r.functions_checked, 1);
+}
+
+TEST(DerivativeCheck, CatchesAWrongJacobianAndNamesIt) {
+  CheckReport r = run(Faulty::Fault::WrongValue);
+  ASSERT_FALSE(r.passed);
+  EXPECT_EQ(r.worst.what, "jacobian");
+  EXPECT_EQ(r.worst.owner, "my_plugin");
+  EXPECT_EQ(r.worst.function, "faulty");
+  EXPECT_NE(r.worst.location.find("row 'product'"), std::string::npos) << r.worst.location;
+  EXPECT_NE(r.worst.location.find("variable q_1"), std::string::npos) << r.worst.location;
+  EXPECT_NE(r.summary().find("plugin 'my_plugin'"), std::string::npos);
+}
+
+TEST(DerivativeCheck, CatchesANonzeroOutsideTheDeclaredSparsity) {
+  CheckReport r = run(Faulty::Fault::MissingSparsity);
+  ASSERT_FALSE(r.passed);
+  bool found = false;
+  for (const auto& f : r.failures)
+    found = found ||
+            (f.what == "sparsity-jacobian" && f.location.find("variable q_0") != std::string::npos);
+  EXPECT_TRUE(found) << r.summary();
+}
+
+TEST(DerivativeCheck, CatchesAWrongHessian) {
+  CheckReport r = run(Faulty::Fault::WrongHessian);
+  ASSERT_FALSE(r.passed);
+  EXPECT_EQ(r.worst.what, "hessian");
+  EXPECT_NE(r.worst.location.find("q_1 x q_0"), std::string::npos) << r.worst.location;
+}
