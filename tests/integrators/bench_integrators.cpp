@@ -1,5 +1,6 @@
 // Time per interval of defect, defectJacobian and defectHessian for every
-// integrator on a sparse system of the walking problem's size (nx = 87, nu = 78).
+// integrator on sparse systems of the walking problem's size (nx = 87, nu = 78):
+// the chain test system and one with the walking problem's structure.
 // Not a test: run bench_integrators [nx nu np [integrator]].
 #include <chrono>
 #include <cstdlib>
@@ -23,19 +24,15 @@ double microseconds(F&& f) {
     reps *= 2;
   }
 }
-}  // namespace
 
-int main(int argc, char** argv) {
+void run(const std::string& label, const ocelot::ContinuousDynamics& dyn, const std::string& only) {
   using namespace ocelot;
   using namespace ocelot::test;
-  const int nx = argc > 1 ? std::atoi(argv[1]) : 87;
-  const int nu = argc > 2 ? std::atoi(argv[2]) : 78;
-  const int np = argc > 3 ? std::atoi(argv[3]) : 2;
-  const std::string only = argc > 4 ? argv[4] : "";
-  const ChainDynamics dyn(nx, nu, np);
-  std::cout << "chain dynamics nx = " << nx << ", nu = " << nu << ", np = " << np
-            << ", f_z nonzeros " << dyn.jacobianSparsity().nnz() << ", f'' nonzeros "
-            << dyn.hessianSparsity().nnz() << "\n";
+  const VariableLayout& vl = dyn.layout();
+  std::cout << "\n"
+            << label << " dynamics: nx = " << vl.numStates() << ", nu = " << vl.numControls()
+            << ", np = " << vl.numParameters() << ", f_z nonzeros " << dyn.jacobianSparsity().nnz()
+            << ", f'' nonzeros " << dyn.hessianSparsity().nnz() << "\n";
   std::cout << std::left << std::setw(34) << "integrator" << std::right << std::setw(10)
             << "jac nnz" << std::setw(10) << "hes nnz" << std::setw(14) << "defect [us]"
             << std::setw(14) << "jacobian [us]" << std::setw(14) << "hessian [us]"
@@ -73,5 +70,18 @@ int main(int argc, char** argv) {
       std::cout << "\n";
     }
   }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace ocelot;
+  using namespace ocelot::test;
+  const int nx = argc > 1 ? std::atoi(argv[1]) : 87;
+  const int nu = argc > 2 ? std::atoi(argv[2]) : 78;
+  const int np = argc > 3 ? std::atoi(argv[3]) : 2;
+  const std::string only = argc > 4 ? argv[4] : "";
+  const ChainDynamics chain(nx, nu, np);
+  run("chain", chain, only);
+  if (nx == 87 && nu == 78) run("walking_like", *walkingLike(), only);
   return 0;
 }

@@ -5,6 +5,7 @@
 // AdDynamics wraps a templated f(z, ctx, xdot) through the core's automatic
 // differentiation (small systems); ChainDynamics is hand-differentiated and
 // allocation-free at any size (the 87-state benchmark).
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -230,5 +231,128 @@ class ChainDynamics final : public ContinuousDynamics {
   Sparsity jac_, hes_;
   std::vector<Row> rows_;
 };
+
+// xdot_r = sum of terms c sin(z_a), c z_a or c z_a z_b: any sparsity pattern with
+// nonlinear entries, hand-differentiated and allocation-free.
+class TermDynamics final : public ContinuousDynamics {
+ public:
+  struct Term {
+    double c = 1.0;
+    int a = 0;
+    int b = -1;  // -1: linear (or sine) in z_a only
+    bool sine = false;
+  };
+  TermDynamics(std::string name, int nx, int nu, int np, std::vector<std::vector<Term>> rows)
+      : name_(std::move(name)), layout_(makeLayout(nx, nu, np)), rows_(std::move(rows)) {
+    std::map<std::pair<int, int>, int> jac, hes;
+    auto pos = [](std::map<std::pair<int, int>, int>& m, Sparsity& s, int r, int c) {
+      auto it = m.find({r, c});
+      if (it != m.end()) return it->second;
+      m.emplace(std::make_pair(r, c), s.nnz());
+      s.add(r, c);
+      return s.nnz() - 1;
+    };
+    for (int r = 0; r < nx; ++r)
+      for (const Term& t : rows_[r]) {
+        Slots sl;
+        sl.ja = pos(jac, jac_, r, t.a);
+        if (t.b >= 0) sl.jb = pos(jac, jac_, r, t.b);
+        if (t.sine) sl.h = pos(hes, hes_, t.a, t.a);
+        if (t.b >= 0) sl.h = pos(hes, hes_, std::max(t.a, t.b), std::min(t.a, t.b));
+        slots_.push_back(sl);
+      }
+  }
+  const VariableLayout& layout() const override { return layout_; }
+  const Sparsity& jacobianSparsity() const override { return jac_; }
+  const Sparsity& hessianSparsity() const override { return hes_; }
+  std::unique_ptr<DynamicsData> createData() const override {
+    return std::make_unique<DynamicsData>();
+  }
+  void evaluate(const double* z, const KnotContext&, DynamicsData&, double* xd) const override {
+    for (size_t r = 0; r < rows_.size(); ++r) {
+      xd[r] = 0.0;
+      for (const Term& t : rows_[r])
+        xd[r] += t.sine ? t.c * std::sin(z[t.a]) : t.b < 0 ? t.c * z[t.a] : t.c * z[t.a] * z[t.b];
+    }
+  }
+  void jacobian(const double* z, const KnotContext&, DynamicsData&, double* v) const override {
+    std::fill(v, v + jac_.nnz(), 0.0);
+    size_t k = 0;
+    for (const auto& row : rows_)
+      for (const Term& t : row) {
+        const Slots& sl = slots_[k++];
+        if (t.sine) {
+          v[sl.ja] += t.c * std::cos(z[t.a]);
+        } else if (t.b < 0) {
+          v[sl.ja] += t.c;
+        } else {
+          v[sl.ja] += t.c * z[t.b];
+          v[sl.jb] += t.c * z[t.a];
+        }
+      }
+  }
+  void hessian(const double* z, const KnotContext&, DynamicsData&, const double* w,
+               double* v) const override {
+    std::fill(v, v + hes_.nnz(), 0.0);
+    size_t k = 0;
+    for (size_t r = 0; r < rows_.size(); ++r)
+      for (const Term& t : rows_[r]) {
+        const Slots& sl = slots_[k++];
+        if (t.sine)
+          v[sl.h] -= t.c * std::sin(z[t.a]) * w[r];
+        else if (t.b >= 0)
+          v[sl.h] += (t.a == t.b ? 2.0 : 1.0) * t.c * w[r];
+      }
+  }
+  std::string rowName(int row) const override { return name_ + " x[" + std::to_string(row) + "]"; }
+
+ private:
+  struct Slots {
+    int ja = -1, jb = -1, h = -1;
+  };
+  std::string name_;
+  VariableLayout layout_;
+  std::vector<std::vector<Term>> rows_;
+  std::vector<Slots> slots_;
+  Sparsity jac_, hes_;
+};
+
+// The walking problem's structure (reference-settings.md): 8 contact points with
+// force and position (48 states), momentum (6), CoM (3), base position (3) and
+// quaternion (4), 23 joints; controls: point force and velocity controls (48),
+// base velocity (3), quaternion derivative (4), joint velocities (23). Forces and
+// positions follow their controls with height-dependent gains, the momentum sums
+// forces and (p_i - com) x f_i, the CoM follows the momentum, the base position
+// the rotated base velocity.
+inline std::shared_ptr<ContinuousDynamics> walkingLike() {
+  using T = TermDynamics::Term;
+  const int nx = 87, force = 0, pos = 24, mom = 48, com = 54, base = 57, quat = 60, joint = 64;
+  const int uf = nx, uv = nx + 24, ubase = nx + 48, uquat = nx + 51, ujoint = nx + 55;
+  std::vector<std::vector<T>> rows(nx);
+  for (int i = 0; i < 8; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int f = force + 3 * i + k, p = pos + 3 * i + k, height = pos + 3 * i + 2;
+      rows[f] = {{-1.0, f}, {1.0, uf + 3 * i + k}, {0.5, height, f}, {0.2, height, -1, true}};
+      rows[p] = {{1.0, uv + 3 * i + k}, {0.3, height, uv + 3 * i + k}, {0.1, p, -1, true}};
+    }
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 8; ++i) rows[mom + k].push_back({1.0, force + 3 * i + k});
+    // angular: sum_i (p_i - com) x f_i, component k
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    for (int i = 0; i < 8; ++i) {
+      const int pi = pos + 3 * i, fi = force + 3 * i;
+      rows[mom + 3 + k].push_back({1.0, pi + a, fi + b});
+      rows[mom + 3 + k].push_back({-1.0, pi + b, fi + a});
+      rows[mom + 3 + k].push_back({-1.0, com + a, fi + b});
+      rows[mom + 3 + k].push_back({1.0, com + b, fi + a});
+    }
+    rows[com + k] = {{1.0 / 30.0, mom + k}};
+    for (int q = 0; q < 4; ++q) rows[base + k].push_back({0.5, quat + q, ubase + (k + q) % 3});
+    rows[base + k].push_back({1.0, ubase + k});
+  }
+  for (int q = 0; q < 4; ++q) rows[quat + q] = {{1.0, uquat + q}};
+  for (int j = 0; j < 23; ++j) rows[joint + j] = {{1.0, ujoint + j}};
+  return std::make_shared<TermDynamics>("walking_like", nx, 78, 0, std::move(rows));
+}
 
 }  // namespace ocelot::test

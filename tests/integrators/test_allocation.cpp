@@ -120,6 +120,7 @@ TEST(Allocation, StageIntegratorsAllocateNothingAfterCreateData) {
     if (name == "cvodes") continue;
     checkNoAllocation(name, "{}", small, false);
     checkNoAllocation(name, "{}", walking, false);
+    checkNoAllocation(name, "{}", *walkingLike(), false);
   }
 }
 

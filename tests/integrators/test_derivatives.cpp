@@ -31,7 +31,9 @@ std::vector<System> systems() {
   };
 }
 
-void PrintTo(const System& s, std::ostream* os) { *os << s.name; }
+void PrintTo(const System& s, std::ostream* os) {
+  *os << s.name;
+}
 
 class Derivatives : public ::testing::TestWithParam<System> {};
 
@@ -105,13 +107,14 @@ INSTANTIATE_TEST_SUITE_P(MockDynamics, Derivatives, ::testing::ValuesIn(systems(
                            return info.param.name;
                          });
 
-// The walking problem's size: nx = 87, nu = 78. Stage integrators only (the
-// finite-difference Hessian needs 2 x 333 Jacobians); cvodes gets a Jacobian check.
-TEST(DerivativesLarge, ChainOfWalkingSize) {
-  const auto dyn = std::make_shared<ChainDynamics>(87, 78, 2);
+// The walking problem's size, nx = 87 and nu = 78: Jacobians of every integrator
+// and Hessians of the stage integrators (2 x |w| analytic Jacobians each).
+void checkLarge(const System& sys) {
+  const auto dyn = sys.make();
   const uint64_t seed = testSeed();
   for (const std::string& name : integratorNames()) {
-    SCOPED_TRACE("integrator '" + name + "', seed " + std::to_string(seed));
+    SCOPED_TRACE("integrator '" + name + "', dynamics '" + sys.name + "', seed " +
+                 std::to_string(seed));
     auto [integ, data] =
         prepare(name, *dyn, name == "cvodes" ? "{rtol: 1.0e-10, atol: 1.0e-12}" : "{}");
     const IntervalLayout& L = integ->intervalLayout();
@@ -137,6 +140,13 @@ TEST(DerivativesLarge, ChainOfWalkingSize) {
         << ", finite differences " << h.numeric << ", "
         << patternNote(integ->defectHessianSparsity(), h.row, h.col, true);
   }
+}
+
+TEST(DerivativesLarge, WalkingSizedSystems) {
+  for (const System& sys :
+       {System{"chain_87x78x2", [] { return std::make_shared<ChainDynamics>(87, 78, 2); }},
+        System{"walking_like", walkingLike}})
+    checkLarge(sys);
 }
 
 }  // namespace

@@ -193,12 +193,11 @@ TEST(Sparsity, BlockDiagonalDynamicsGiveBlockPatterns) {
 }
 
 // Patterns have no duplicate entries, and at the walking size they stay sparse.
-TEST(Sparsity, WalkingSizedChainStaysSparse) {
-  const auto dyn = std::make_shared<ChainDynamics>(87, 78, 2);
+void checkWalkingSized(const std::string& label, const ContinuousDynamics& dyn, double density) {
   for (const std::string& name : integratorNames()) {
     SCOPED_TRACE(name);
     auto integ = makeIntegrator(name);
-    integ->setup(*dyn);
+    integ->setup(dyn);
     const IntervalLayout& L = integ->intervalLayout();
     for (const Sparsity* s : {&integ->defectJacobianSparsity(), &integ->defectHessianSparsity()}) {
       std::set<std::pair<int, int>> seen;
@@ -207,15 +206,21 @@ TEST(Sparsity, WalkingSizedChainStaysSparse) {
             << "duplicate entry (" << s->rows[k] << ", " << s->cols[k] << ")";
     }
     const int jn = integ->defectJacobianSparsity().nnz(), hn = integ->defectHessianSparsity().nnz();
-    std::cout << "[ integrators ] " << name << " on the 87x78 chain: Jacobian " << jn
+    std::cout << "[ integrators ] " << name << " on the " << label << ": Jacobian " << jn
               << " nonzeros (" << 100.0 * jn / (double(L.nx) * L.size()) << "% of dense), Hessian "
               << hn << " (" << 100.0 * hn / (0.5 * L.size() * (L.size() + 1)) << "%)\n";
     if (name != "cvodes") {  // the chain closes a ring: the exact flow is dense in x0
-      EXPECT_LT(jn, 0.1 * L.nx * L.size());
-      EXPECT_LT(hn, 0.1 * 0.5 * L.size() * (L.size() + 1));
+      EXPECT_LT(jn, density * L.nx * L.size());
+      EXPECT_LT(hn, density * 0.5 * L.size() * (L.size() + 1));
     }
   }
 }
 
+TEST(Sparsity, WalkingSizedSystemsStaySparse) {
+  const std::shared_ptr<ContinuousDynamics> chain = std::make_shared<ChainDynamics>(87, 78, 2);
+  const std::shared_ptr<ContinuousDynamics> walking = walkingLike();
+  checkWalkingSized("87x78 chain", *chain, 0.1);
+  checkWalkingSized("walking-like system", *walking, 0.25);
+}
 }  // namespace
 }  // namespace ocelot::test
