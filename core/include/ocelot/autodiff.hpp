@@ -531,6 +531,60 @@ auto pow(const T& x, double p) -> decltype(x.v, T()) {
                        p * (p - 1.0) * std::pow(v, p - 2.0));
 }
 
+// ---- external functions -----------------------------------------------------------
+// y = phi(x_0..x_{n-1}) for a function evaluated outside AD (e.g. analytic rigid-
+// body kinematics or a walking surface): given phi's value, gradient (n) and
+// Hessian (n x n, row-major) at the values of x, propagate the derivatives.
+inline double external(const double* /*x*/, int /*n*/, double value, const double* /*grad*/,
+                       const double* /*hess*/) {
+  return value;
+}
+template <int N>
+Jet1<N> external(const Jet1<N>* x, int n, double value, const double* grad, const double*) {
+  Jet1<N> r(value);
+  int m = 0;
+  for (int j = 0; j < n; ++j) m = std::max(m, x[j].n);
+  r.n = m;
+  for (int i = 0; i < m; ++i) {
+    double s = 0;
+    for (int j = 0; j < n; ++j) s += grad[j] * x[j].grad(i);
+    r.d[i] = s;
+  }
+  return r;
+}
+template <int N>
+Jet2<N> external(const Jet2<N>* x, int n, double value, const double* grad, const double* hess) {
+  Jet2<N> r(value);
+  int m = 0;
+  for (int j = 0; j < n; ++j) m = std::max(m, x[j].n);
+  r.n = m;
+  for (int i = 0; i < m; ++i) {
+    double s = 0;
+    for (int j = 0; j < n; ++j) s += grad[j] * x[j].grad(i);
+    r.g[i] = s;
+  }
+  for (int i = 0, k = 0; i < m; ++i)
+    for (int l = 0; l <= i; ++l, ++k) {
+      double s = 0;
+      for (int j = 0; j < n; ++j) {
+        if (grad[j] != 0.0 && i < x[j].n) s += grad[j] * x[j].h[k];
+        for (int q = 0; q < n; ++q) s += hess[j * n + q] * x[j].grad(i) * x[q].grad(l);
+      }
+      r.h[k] = s;
+    }
+  return r;
+}
+template <int N>
+Pattern<N> external(const Pattern<N>* x, int n, double value, const double*, const double*) {
+  Pattern<N> r(value);
+  for (int j = 0; j < n; ++j) {
+    r.dep |= x[j].dep;
+    for (int i = 0; i < N; ++i) r.hess[i] |= x[j].hess[i];
+  }
+  detail::outerOr(r, r.dep, r.dep);
+  return r;
+}
+
 // ---- the adapter --------------------------------------------------------------------
 // Largest local input size handled by automatic differentiation; larger
 // functions should provide hand-written derivatives.
