@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ocelot/autodiff.hpp"
 #include "ocelot/component.hpp"
 #include "ocelot/robot/model.hpp"
 
