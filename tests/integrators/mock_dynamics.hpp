@@ -146,43 +146,62 @@ inline std::shared_ptr<ContinuousDynamics> clock() {
   });
 }
 
+// Common part of the hand-written mocks: layout, patterns built entry by entry.
+class HandWrittenDynamics : public ContinuousDynamics {
+ public:
+  HandWrittenDynamics(std::string name, int nx, int nu, int np)
+      : name_(std::move(name)), layout_(makeLayout(nx, nu, np)) {}
+  const VariableLayout& layout() const override { return layout_; }
+  const Sparsity& jacobianSparsity() const override { return jac_; }
+  const Sparsity& hessianSparsity() const override { return hes_; }
+  std::unique_ptr<DynamicsData> createData() const override {
+    return std::make_unique<DynamicsData>();
+  }
+  std::string rowName(int row) const override { return name_ + " x[" + std::to_string(row) + "]"; }
+
+ protected:
+  // Index of (r, c) in the Jacobian pattern / of (max, min) in the Hessian's lower
+  // triangle, added when new.
+  int jacobianSlot(int r, int c) { return slot(jac_index_, jac_, r, c); }
+  int hessianSlot(int r, int c) { return slot(hes_index_, hes_, std::max(r, c), std::min(r, c)); }
+  int jacobianSize() const { return jac_.nnz(); }
+  int hessianSize() const { return hes_.nnz(); }
+
+ private:
+  static int slot(std::map<std::pair<int, int>, int>& index, Sparsity& s, int r, int c) {
+    auto it = index.find({r, c});
+    if (it != index.end()) return it->second;
+    index.emplace(std::make_pair(r, c), s.nnz());
+    s.add(r, c);
+    return s.nnz() - 1;
+  }
+  std::string name_;
+  VariableLayout layout_;
+  Sparsity jac_, hes_;
+  std::map<std::pair<int, int>, int> jac_index_, hes_index_;
+};
+
 // xdot_i = -0.5 x_i + 0.3 sin(x_{i+1}) + u_{i mod nu} cos(x_i) + p_{i mod np} x_i:
 // four entries per Jacobian row at any size; hand-written, allocation-free.
-class ChainDynamics final : public ContinuousDynamics {
+class ChainDynamics final : public HandWrittenDynamics {
  public:
-  ChainDynamics(int nx, int nu, int np)
-      : nx_(nx), nu_(nu), np_(np), layout_(makeLayout(nx, nu, np)) {
-    std::map<std::pair<int, int>, int> hes;
-    auto hpos = [&](int r, int c) {
-      if (r < c) std::swap(r, c);
-      auto it = hes.find({r, c});
-      if (it != hes.end()) return it->second;
-      const int k = hes_.nnz();
-      hes_.add(r, c);
-      hes.emplace(std::make_pair(r, c), k);
-      return k;
-    };
+  ChainDynamics(int nx, int nu, int np) : HandWrittenDynamics("chain", nx, nu, np), nx_(nx) {
+    auto hpos = [&](int r, int c) { return hessianSlot(r, c); };
     for (int i = 0; i < nx; ++i) {
       Row row;
       row.next = (i + 1) % nx;
       row.u = nu > 0 ? nx + i % nu : -1;
       row.p = np > 0 ? nx + nu + i % np : -1;
-      jac_.add(i, i);
-      if (row.next != i) jac_.add(i, row.next);
-      if (row.u >= 0) jac_.add(i, row.u);
-      if (row.p >= 0) jac_.add(i, row.p);
+      jacobianSlot(i, i);
+      if (row.next != i) jacobianSlot(i, row.next);
+      if (row.u >= 0) jacobianSlot(i, row.u);
+      if (row.p >= 0) jacobianSlot(i, row.p);
       row.h_next = hpos(row.next, row.next);
       row.h_self = row.u >= 0 ? hpos(i, i) : -1;
       row.h_ux = row.u >= 0 ? hpos(row.u, i) : -1;
       row.h_px = row.p >= 0 ? hpos(row.p, i) : -1;
       rows_.push_back(row);
     }
-  }
-  const VariableLayout& layout() const override { return layout_; }
-  const Sparsity& jacobianSparsity() const override { return jac_; }
-  const Sparsity& hessianSparsity() const override { return hes_; }
-  std::unique_ptr<DynamicsData> createData() const override {
-    return std::make_unique<DynamicsData>();
   }
   void evaluate(const double* z, const KnotContext&, DynamicsData&, double* xd) const override {
     for (int i = 0; i < nx_; ++i) {
@@ -208,7 +227,7 @@ class ChainDynamics final : public ContinuousDynamics {
   }
   void hessian(const double* z, const KnotContext&, DynamicsData&, const double* w,
                double* v) const override {
-    std::fill(v, v + hes_.nnz(), 0.0);
+    std::fill(v, v + hessianSize(), 0.0);
     for (int i = 0; i < nx_; ++i) {
       const Row& r = rows_[i];
       v[r.h_next] -= 0.3 * std::sin(z[r.next]) * w[i];
@@ -219,22 +238,19 @@ class ChainDynamics final : public ContinuousDynamics {
       if (r.p >= 0) v[r.h_px] += w[i];
     }
   }
-  std::string rowName(int row) const override { return "chain x[" + std::to_string(row) + "]"; }
 
  private:
   struct Row {
     int next = 0, u = -1, p = -1;
     int h_next = -1, h_self = -1, h_ux = -1, h_px = -1;
   };
-  int nx_, nu_, np_;
-  VariableLayout layout_;
-  Sparsity jac_, hes_;
+  int nx_;
   std::vector<Row> rows_;
 };
 
 // xdot_r = sum of terms c sin(z_a), c z_a or c z_a z_b: any sparsity pattern with
 // nonlinear entries, hand-differentiated and allocation-free.
-class TermDynamics final : public ContinuousDynamics {
+class TermDynamics final : public HandWrittenDynamics {
  public:
   struct Term {
     double c = 1.0;
@@ -243,30 +259,16 @@ class TermDynamics final : public ContinuousDynamics {
     bool sine = false;
   };
   TermDynamics(std::string name, int nx, int nu, int np, std::vector<std::vector<Term>> rows)
-      : name_(std::move(name)), layout_(makeLayout(nx, nu, np)), rows_(std::move(rows)) {
-    std::map<std::pair<int, int>, int> jac, hes;
-    auto pos = [](std::map<std::pair<int, int>, int>& m, Sparsity& s, int r, int c) {
-      auto it = m.find({r, c});
-      if (it != m.end()) return it->second;
-      m.emplace(std::make_pair(r, c), s.nnz());
-      s.add(r, c);
-      return s.nnz() - 1;
-    };
+      : HandWrittenDynamics(std::move(name), nx, nu, np), rows_(std::move(rows)) {
     for (int r = 0; r < nx; ++r)
       for (const Term& t : rows_[r]) {
         Slots sl;
-        sl.ja = pos(jac, jac_, r, t.a);
-        if (t.b >= 0) sl.jb = pos(jac, jac_, r, t.b);
-        if (t.sine) sl.h = pos(hes, hes_, t.a, t.a);
-        if (t.b >= 0) sl.h = pos(hes, hes_, std::max(t.a, t.b), std::min(t.a, t.b));
+        sl.ja = jacobianSlot(r, t.a);
+        if (t.b >= 0) sl.jb = jacobianSlot(r, t.b);
+        if (t.sine) sl.h = hessianSlot(t.a, t.a);
+        if (t.b >= 0) sl.h = hessianSlot(t.a, t.b);
         slots_.push_back(sl);
       }
-  }
-  const VariableLayout& layout() const override { return layout_; }
-  const Sparsity& jacobianSparsity() const override { return jac_; }
-  const Sparsity& hessianSparsity() const override { return hes_; }
-  std::unique_ptr<DynamicsData> createData() const override {
-    return std::make_unique<DynamicsData>();
   }
   void evaluate(const double* z, const KnotContext&, DynamicsData&, double* xd) const override {
     for (size_t r = 0; r < rows_.size(); ++r) {
@@ -276,7 +278,7 @@ class TermDynamics final : public ContinuousDynamics {
     }
   }
   void jacobian(const double* z, const KnotContext&, DynamicsData&, double* v) const override {
-    std::fill(v, v + jac_.nnz(), 0.0);
+    std::fill(v, v + jacobianSize(), 0.0);
     size_t k = 0;
     for (const auto& row : rows_)
       for (const Term& t : row) {
@@ -293,7 +295,7 @@ class TermDynamics final : public ContinuousDynamics {
   }
   void hessian(const double* z, const KnotContext&, DynamicsData&, const double* w,
                double* v) const override {
-    std::fill(v, v + hes_.nnz(), 0.0);
+    std::fill(v, v + hessianSize(), 0.0);
     size_t k = 0;
     for (size_t r = 0; r < rows_.size(); ++r)
       for (const Term& t : rows_[r]) {
@@ -304,17 +306,13 @@ class TermDynamics final : public ContinuousDynamics {
           v[sl.h] += (t.a == t.b ? 2.0 : 1.0) * t.c * w[r];
       }
   }
-  std::string rowName(int row) const override { return name_ + " x[" + std::to_string(row) + "]"; }
 
  private:
   struct Slots {
     int ja = -1, jb = -1, h = -1;
   };
-  std::string name_;
-  VariableLayout layout_;
   std::vector<std::vector<Term>> rows_;
   std::vector<Slots> slots_;
-  Sparsity jac_, hes_;
 };
 
 // The walking problem's structure (reference-settings.md): 8 contact points with
