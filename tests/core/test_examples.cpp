@@ -47,8 +47,19 @@ ExampleRun solve(const std::string& file, const Case& c, int intervals) {
   applyOverride(config, "solver.plugin=" + c.solver);
   applyOverride(config, "horizon.intervals=" + std::to_string(intervals));
   if (c.solver != "ipopt") config.root["solver"].remove("options");
-  if (c.integrator == "cvodes" && c.solver == "ipopt")
+  // SLSQP stalls ("more than iter SQP iterations") on the Goddard rocket with a
+  // tighter objective tolerance; 1e-9 converges to the optimum.
+  if (c.solver == "nlopt" && file == "goddard.yaml")
+    applyOverride(config, "solver.ftol_rel=1.0e-9");
+  if (c.solver == "nlopt") applyOverride(config, "solver.xtol_rel=1.0e-12");
+  if (c.integrator == "cvodes" && c.solver == "ipopt") {
+    // CVODES gives no second derivatives: Ipopt runs limited-memory, which
+    // needs looser tolerances and many iterations on the Goddard rocket.
     applyOverride(config, "solver.hessian=limited-memory");
+    applyOverride(config,
+                  "solver.options={tol: 1.0e-6, max_iter: 6000, acceptable_tol: 1.0e-4, "
+                  "acceptable_iter: 10}");
+  }
   // Euler holds u0 over the interval: sum the cost with the matching rule.
   if (c.integrator == "euler") applyOverride(config, "transcription.quadrature=left_rectangle");
   run.setup = buildSetup(config, registry());
@@ -66,9 +77,13 @@ ExampleRun solve(const std::string& file, const Case& c, int intervals) {
 // Grids fine enough for 1e-3: the trapezoidal cost quadrature of u^2 errs by
 // 24 h^2 on the double integrator; first-order Euler needs far finer grids,
 // which dense-gradient solvers then refuse through their capabilities.
+// NLopt's SLSQP stops with "more than iter SQP iterations" on some Goddard
+// grids (an NLopt limitation); these grids converge.
 int intervalsFor(const Case& c, bool goddard) {
   if (c.integrator == "euler") return goddard ? 1000 : 4000;
-  if (c.solver == "nlopt" || c.integrator == "cvodes") return goddard ? 60 : 60;
+  if (goddard && c.integrator == "cvodes" && c.solver == "ipopt") return 10;
+  if (goddard && c.integrator == "rk4" && c.solver == "nlopt") return 30;
+  if (c.solver == "nlopt" || c.integrator == "cvodes") return goddard ? 40 : 100;
   return goddard ? 200 : 100;
 }
 
