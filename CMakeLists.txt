@@ -16,7 +16,8 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 # Plugins land here in the build tree and under lib/ocelot/plugins when installed.
 set(OCELOT_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/ocelot/plugins)
 set(OCELOT_BUILD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/${OCELOT_PLUGIN_SUBDIR})
-set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# Executables find lib/, plugins in lib/ocelot/plugins find lib/ two levels up.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..;$ORIGIN")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
