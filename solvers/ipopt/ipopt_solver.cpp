@@ -101,11 +101,12 @@ std::vector<std::string> registeredOptionNames(const Ipopt::RegisteredOptions& r
 
 // Sets every entry of the `options` map on the application, typed as Ipopt
 // registered it. Throws ConfigError naming the key.
-void applyOptions(Ipopt::IpoptApplication& app, const Params& params) {
-  const YAML::Node options = params.node("options");
+void applyOptions(Ipopt::IpoptApplication& app, const Params& params,
+                  const std::string& key = "options") {
+  const YAML::Node options = params.node(key);
   if (!options || options.IsNull()) return;
   if (!options.IsMap())
-    params.fail("options",
+    params.fail(key,
                 "expected a mapping from Ipopt option names to values, e.g. "
                 "{max_iter: 200, tol: 1e-6, mu_strategy: adaptive}");
   // Errors point at the `options` key: Params keeps no locations for nested keys.
@@ -115,18 +116,18 @@ void applyOptions(Ipopt::IpoptApplication& app, const Params& params) {
     const Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt = reg->GetOption(name);
     if (Ipopt::IsNull(opt)) {
       const std::string close = closestMatch(name, registeredOptionNames(*reg));
-      params.fail("options", "unknown Ipopt option '" + name + "'" +
-                                 (close.empty() ? "" : "; did you mean '" + close + "'?") +
-                                 " (Ipopt 3.11 registers " +
-                                 std::to_string(reg->RegisteredOptionsList().size()) + " options)");
+      params.fail(key, "unknown Ipopt option '" + name + "'" +
+                           (close.empty() ? "" : "; did you mean '" + close + "'?") +
+                           " (Ipopt 3.11 registers " +
+                           std::to_string(reg->RegisteredOptionsList().size()) + " options)");
     }
     if (!item.second.IsScalar())
-      params.fail("options", "Ipopt option '" + name + "' takes " + describeOption(*opt) +
-                                 ", not a list or mapping");
+      params.fail(key, "Ipopt option '" + name + "' takes " + describeOption(*opt) +
+                           ", not a list or mapping");
     const std::string text = item.second.Scalar();
     const auto wrong = [&]() {
-      params.fail("options", "Ipopt option '" + name + "' takes " + describeOption(*opt) +
-                                 ", got '" + text + "'");
+      params.fail(key, "Ipopt option '" + name + "' takes " + describeOption(*opt) + ", got '" +
+                           text + "'");
     };
     bool ok = false;
     switch (opt->Type()) {
@@ -149,7 +150,7 @@ void applyOptions(Ipopt::IpoptApplication& app, const Params& params) {
       default:
         break;
     }
-    if (!ok) params.fail("options", "Ipopt refused option '" + name + "' = '" + text + "'");
+    if (!ok) params.fail(key, "Ipopt refused option '" + name + "' = '" + text + "'");
   }
 }
 
@@ -407,6 +408,11 @@ class IpoptSolver final : public NlpSolver {
     if (init != Ipopt::Solve_Succeeded)
       params.fail("options", "Ipopt could not be initialised with these options (status " +
                                  std::to_string(static_cast<int>(init)) + ")");
+    // Options for warm-started solves: the cold set plus `warm_start_options`.
+    cold_options_ = *app_->Options();
+    applyOptions(*app_, params, "warm_start_options");
+    warm_options_ = *app_->Options();
+    *app_->Options() = cold_options_;
     adapter_ = new NlpAdapter();
   }
 
@@ -433,6 +439,7 @@ class IpoptSolver final : public NlpSolver {
     const bool warm =
         allow_warm_start_ && start &&
         (start->hasMultipliers() || !start->z_lower.empty() || !start->z_upper.empty());
+    *app_->Options() = warm ? warm_options_ : cold_options_;
     app_->Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
 
     result.solution.x.assign(n, 0.0);
@@ -519,6 +526,7 @@ class IpoptSolver final : public NlpSolver {
   Ipopt::SmartPtr<NlpAdapter> adapter_;
   bool exact_hessian_ = true;
   bool allow_warm_start_ = true;
+  Ipopt::OptionsList cold_options_, warm_options_;
   solvers::StopFlag stop_;
 };
 
@@ -537,6 +545,13 @@ Schema ipoptSchema() {
                 "These override `hessian` and `print_level`. warm_start_init_point is set per "
                 "solve (yes when the start carries multipliers); set it to 'no' to never warm "
                 "start the duals");
+  s.withDefault("warm_start_options", ParamType::Map,
+                "{mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6, warm_start_bound_frac: 1.0e-6, "
+                "warm_start_slack_bound_push: 1.0e-6, warm_start_slack_bound_frac: 1.0e-6, "
+                "warm_start_mult_bound_push: 1.0e-6}",
+                "Ipopt options added for warm-started solves only (a start with multipliers, e.g. "
+                "receding-horizon iterations): a small initial barrier and small pushes keep the "
+                "shifted point instead of moving it into the interior");
   return s;
 }
 

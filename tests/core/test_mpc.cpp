@@ -1,0 +1,167 @@
+// Warm starts, the receding-horizon driver, failures during a run, and
+// evaluation faults.
+#include <cmath>
+
+#include "ocelot/config.hpp"
+#include "ocelot/error.hpp"
+#include "test_support.hpp"
+
+using namespace ocelot;
+
+namespace {
+
+PluginRegistry& registry() {
+  static PluginRegistry* r = [] {
+    auto* reg = new PluginRegistry;
+    reg->loadAll();
+    return reg;
+  }();
+  return *r;
+}
+
+ocelot::Setup load(const std::string& file, const std::vector<std::string>& sets = {}) {
+  Config c = loadConfig(std::string(OCELOT_SOURCE_DIR) + "/examples/" + file);
+  for (const auto& s : sets) applyOverride(c, s);
+  return buildSetup(c, registry());
+}
+
+// Delegates to a real solver but reports a failure at chosen calls.
+class FailingSolver final : public NlpSolver {
+ public:
+  FailingSolver(std::shared_ptr<NlpSolver> inner, std::vector<int> fail_at)
+      : inner_(std::move(inner)), fail_at_(std::move(fail_at)) {}
+  SolverCapabilities capabilities() const override { return inner_->capabilities(); }
+  SolveResult solve(SparseNlp& nlp, const PrimalDual* start) override {
+    SolveResult r = inner_->solve(nlp, start);
+    if (std::find(fail_at_.begin(), fail_at_.end(), calls_++) != fail_at_.end()) {
+      r.status = SolveStatus::RestorationFailed;
+      r.message = "injected failure";
+      for (double& v : r.solution.x) v += 1e3;  // a useless point
+    }
+    return r;
+  }
+  void requestStop() override { inner_->requestStop(); }
+
+ private:
+  std::shared_ptr<NlpSolver> inner_;
+  std::vector<int> fail_at_;
+  int calls_ = 0;
+};
+
+}  // namespace
+
+TEST(WarmStart, ShiftedReSolveTakesFewerIterationsThanCold) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml");
+  auto nlp = s.transcription->transcribe(s.problem);
+  SolveResult first = s.solver->solve(*nlp, nullptr);
+  ASSERT_TRUE(solveSucceeded(first.status)) << first.message;
+  // Shift the problem by one knot: the new initial state is the planned knot 1.
+  const auto& L = s.problem->layout;
+  std::vector<double> z(L.knotSize());
+  nlp->knotVector(first.solution.x.data(), 1, z.data());
+  nlp->setStartTime(s.problem->horizon.dt);
+  nlp->setInitialState(z.data());
+  PrimalDual warm = nlp->shift(first.solution, 1);
+  SolveResult warm_solve = s.solver->solve(*nlp, &warm);
+  SolveResult cold_solve = s.solver->solve(*nlp, nullptr);
+  ASSERT_TRUE(solveSucceeded(warm_solve.status));
+  ASSERT_TRUE(solveSucceeded(cold_solve.status));
+  std::cout << "cold " << cold_solve.iterations << " iterations, warm " << warm_solve.iterations
+            << "\n";
+  EXPECT_LT(warm_solve.iterations, cold_solve.iterations);
+  EXPECT_NEAR(warm_solve.objective, cold_solve.objective,
+              1e-6 * std::max(1.0, std::abs(cold_solve.objective)));
+}
+
+TEST(WarmStart, ShiftMovesKnotsAndHoldsTheLast) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml");
+  auto nlp = s.transcription->transcribe(s.problem);
+  const int n = nlp->structure().num_variables;
+  PrimalDual p;
+  p.x.resize(n);
+  for (int i = 0; i < n; ++i) p.x[i] = i;
+  PrimalDual q = nlp->shift(p, 2);
+  const int stride = s.problem->layout.numStates() + s.problem->layout.numControls();
+  const int K = nlp->numKnots();
+  // Knot vector: [position, velocity, acceleration (bounded by 5)].
+  EXPECT_EQ(q.x[0], p.x[2 * stride]);
+  EXPECT_EQ(q.x[1], p.x[2 * stride + 1]);
+  EXPECT_EQ(q.x[2], 5.0);  // shifted value clamped to the acceleration bound
+  EXPECT_EQ(q.x[(K - 1) * stride + 1], p.x[(K - 1) * stride + 1]);  // last knot held
+  EXPECT_EQ(q.x[(K - 2) * stride + 1], p.x[(K - 1) * stride + 1]);
+}
+
+TEST(Mpc, RunsTheRecedingHorizonAndConverges) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml");
+  auto nlp = s.transcription->transcribe(s.problem);
+  std::vector<double> times, positions;
+  const int pos = s.problem->layout.get("position").offset;
+  auto observer = [&](const std::vector<std::vector<double>>& knots, const std::vector<double>& t,
+                      const MpcIterationRecord&, const MpcContext&) {
+    for (size_t k = 0; k < knots.size(); ++k) {
+      times.push_back(t[k]);
+      positions.push_back(knots[k][pos]);
+    }
+  };
+  MpcResult r = runMpc(*nlp, *s.solver, s.mpc, s.hooks, observer, nullptr);
+  ASSERT_EQ(r.iterations.size(), 40u);
+  for (size_t i = 0; i < times.size(); ++i) EXPECT_NEAR(times[i], 0.05 * i, 1e-12);
+  EXPECT_NEAR(positions.back(), 1.0, 0.05);  // regulated to the reference
+  int warm_iters = 0;
+  for (size_t i = 1; i < r.iterations.size(); ++i)
+    warm_iters = std::max(warm_iters, r.iterations[i].solver_iterations);
+  EXPECT_LE(warm_iters, r.iterations[0].solver_iterations + 5);
+}
+
+TEST(Mpc, AFailedIterationIsReportedAndTheRunGoesOnFromTheLastGoodPlan) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml", {"mpc.duration=0.5"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  FailingSolver solver(s.solver, {3});
+  const int pos = s.problem->layout.get("position").offset;
+  std::vector<double> positions;
+  auto observer = [&](const std::vector<std::vector<double>>& knots, const std::vector<double>&,
+                      const MpcIterationRecord&,
+                      const MpcContext&) { positions.push_back(knots[0][pos]); };
+  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
+  ASSERT_EQ(r.iterations.size(), 10u);
+  EXPECT_EQ(r.iterations[3].status, SolveStatus::RestorationFailed);
+  EXPECT_TRUE(r.iterations[3].used_fallback);
+  EXPECT_FALSE(r.iterations[4].used_fallback);
+  // The executed motion stays continuous: the failed point (+1000) was never applied.
+  for (size_t i = 1; i < positions.size(); ++i)
+    EXPECT_LT(std::abs(positions[i] - positions[i - 1]), 0.1);
+}
+
+TEST(Faults, NaNNamesThePluginAndKnot) {
+  ocelot::Setup s = load("double_integrator.yaml", {"horizon.intervals=10"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  std::vector<double> x(nlp->structure().num_variables, 0.5);
+  x[3 * 3 + 2] = NAN;  // acceleration at knot 3
+  double f = 0;
+  EXPECT_FALSE(nlp->objective(x.data(), f));
+  EXPECT_NE(nlp->lastError().find("plugin 'effort'"), std::string::npos) << nlp->lastError();
+  EXPECT_NE(nlp->lastError().find("knot 3"), std::string::npos) << nlp->lastError();
+  std::vector<double> g(nlp->structure().num_constraints);
+  EXPECT_FALSE(nlp->constraints(x.data(), g.data()));
+  EXPECT_NE(nlp->lastError().find("interval 2"), std::string::npos) << nlp->lastError();
+  EXPECT_NE(nlp->lastError().find("plugin 'double_integrator'"), std::string::npos)
+      << nlp->lastError();
+  // The solver ends with a status and the message, never a crash.
+  SolveResult r = s.solver->solve(*nlp, nullptr);
+  EXPECT_TRUE(solveSucceeded(r.status));  // the initial guess is finite
+}
+
+TEST(Faults, FailedSolveNamesTheWorstConstraint) {
+  // Unreachable: position 1 in 1 s with |u| <= 1 is infeasible (needs |u| >= 4).
+  ocelot::Setup s =
+      load("double_integrator.yaml", {"horizon.intervals=20", "dynamics.0.acceleration_bound=1"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  SolveResult r = s.solver->solve(*nlp, nullptr);
+  EXPECT_FALSE(solveSucceeded(r.status));
+  auto v = nlp->maxViolation(r.solution.x.data());
+  EXPECT_GT(v.value, 1e-3);
+  EXPECT_TRUE(v.where.find("plugin 'final_") != std::string::npos ||
+              v.where.find("integrator defect") != std::string::npos)
+      << v.where;
+  EXPECT_NE(v.where.find("knot"), std::string::npos) << v.where;
+}
