@@ -110,3 +110,67 @@ TEST(Cli, CheckPassesOnAnExample) {
   EXPECT_NE(r.out.find("seed 5"), std::string::npos);
   EXPECT_NE(r.out.find("PASSED"), std::string::npos) << r.out;
 }
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+extern char** environ;
+
+namespace {
+int countOccurrences(const std::string& s, const std::string& what) {
+  int n = 0;
+  for (size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+  return n;
+}
+}  // namespace
+
+TEST(Cli, InterruptedMpcRunLeavesValidFiles) {
+  const fs::path dir = fs::temp_directory_path() / "ocelot_cli_interrupt";
+  fs::remove_all(dir);
+  const std::string cfg = example("double_integrator_mpc.yaml");
+  std::vector<std::string> args = {OCELOT_CLI,   "run",
+                                   cfg,          "--output",
+                                   dir.string(), "--quiet",
+                                   "--set",      "mpc.duration=1000",
+                                   "--set",      "horizon.intervals=200"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid;
+  ASSERT_EQ(posix_spawn(&pid, OCELOT_CLI, nullptr, nullptr, argv.data(), environ), 0);
+  // Wait until a few iterations are on disk, then interrupt.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (countOccurrences(readFile(dir / "summary.json"), "\"solver_iterations\"") >= 4) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "ocelot did not exit cleanly on SIGINT";
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string summary = readFile(dir / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
+  ASSERT_EQ(summary.back(), '\n');
+  EXPECT_EQ(summary[summary.size() - 2], '}');
+  const int iterations = countOccurrences(summary, "\"solve_time_s\"") - 1;  // minus the total
+  EXPECT_GE(iterations, 3);
+  // Every CSV row is complete and there is one row per finished iteration.
+  std::ifstream csv(dir / "trajectory.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  const int columns = countOccurrences(header, ",") + 1;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    EXPECT_EQ(countOccurrences(line, ",") + 1, columns) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, iterations);
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "leftover " << e.path();
+}
