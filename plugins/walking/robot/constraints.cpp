@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "knot_function.hpp"
+#include "ocelot/error.hpp"
 #include "ocelot/walking/variables.hpp"
 #include "quaternion.hpp"
 #include "walking_robot.hpp"
@@ -428,13 +429,26 @@ class ComHeight final : public BlockFunction {
   void fillHessian(const double*, const KnotContext&, const double*, BlockData&) const override {}
 };
 
-// A component whose constraint terms are fixed when it is built.
+// A component whose constraint terms are fixed when it is built. Binding checks
+// that every variable the terms read exists with the right size, so that a missing
+// variable of another plugin is reported when the problem is built.
 class ConstraintComponent final : public ProblemComponent {
  public:
-  explicit ConstraintComponent(std::vector<ConstraintTerm> terms) : terms_(std::move(terms)) {}
+  ConstraintComponent(std::string instance, std::vector<ConstraintTerm> terms)
+      : instance_(std::move(instance)), terms_(std::move(terms)) {}
+  void bind(const VariableLayout& layout) override {
+    for (const ConstraintTerm& t : terms_)
+      for (const FunctionInput& in : t.function->inputs()) {
+        const VariableInfo& v = layout.get(in.variable, instance_);
+        if (v.spec.size != in.size)
+          throw ConfigError("plugin '" + instance_ + "': variable '" + in.variable + "' has size " +
+                            std::to_string(v.spec.size) + ", expected " + std::to_string(in.size));
+      }
+  }
   std::vector<ConstraintTerm> constraints() const override { return terms_; }
 
  private:
+  std::string instance_;
   std::vector<ConstraintTerm> terms_;
 };
 
@@ -446,9 +460,10 @@ ConstraintTerm term(KnotFunctionPtr f, double lower, double upper) {
   return t;
 }
 
-std::shared_ptr<ProblemComponent> single(KnotFunctionPtr f, double lower, double upper) {
+std::shared_ptr<ProblemComponent> single(const BuildContext& ctx, KnotFunctionPtr f, double lower,
+                                         double upper) {
   return std::make_shared<ConstraintComponent>(
-      std::vector<ConstraintTerm>{term(std::move(f), lower, upper)});
+      ctx.instance_name, std::vector<ConstraintTerm>{term(std::move(f), lower, upper)});
 }
 
 }  // namespace
@@ -458,7 +473,7 @@ void registerConstraints(PluginRegistrar& registrar) {
       PluginKind::Constraint, "com_consistency",
       "com = CoM(base, base_q, joints): the CoM state equals the robot's kinematic CoM", Schema(),
       [](const BuildContext& ctx, const Params&) {
-        return single(std::make_shared<ComConsistency>(robotResource(ctx)->model), 0.0, 0.0);
+        return single(ctx, std::make_shared<ComConsistency>(robotResource(ctx)->model), 0.0, 0.0);
       },
       exampleConfig("constraints: [{plugin: com_consistency}]", {kCom}));
   registrar.addComponent(
@@ -466,7 +481,8 @@ void registerConstraints(PluginRegistrar& registrar) {
       "Angular part of momentum = [0 I] CMM(q) [base_v; 2 G(base_q) base_qdot; joints_velocity]",
       Schema(),
       [](const BuildContext& ctx, const Params&) {
-        return single(std::make_shared<MomentumConsistency>(robotResource(ctx)->model), 0.0, 0.0);
+        return single(ctx, std::make_shared<MomentumConsistency>(robotResource(ctx)->model), 0.0,
+                      0.0);
       },
       exampleConfig("constraints: [{plugin: momentum_consistency}]", {kMomentum}));
   registrar.addComponent(
@@ -478,13 +494,13 @@ void registerConstraints(PluginRegistrar& registrar) {
         std::vector<ConstraintTerm> terms;
         for (const Foot& foot : robot->feet)
           terms.push_back(term(std::make_shared<ContactKinematics>(robot->model, foot), 0.0, 0.0));
-        return std::make_shared<ConstraintComponent>(std::move(terms));
+        return std::make_shared<ConstraintComponent>(ctx.instance_name, std::move(terms));
       },
       exampleConfig("constraints: [{plugin: contact_kinematics}]", pointPositionNames(4)));
   registrar.addComponent(
       PluginKind::Constraint, "unit_quaternion", "|base_q|^2 = 1", Schema(),
-      [](const BuildContext&, const Params&) {
-        return single(std::make_shared<UnitQuaternion>(), 0.0, 0.0);
+      [](const BuildContext& ctx, const Params&) {
+        return single(ctx, std::make_shared<UnitQuaternion>(), 0.0, 0.0);
       },
       exampleConfig("constraints: [{plugin: unit_quaternion}]", {}));
   registrar.addComponent(
@@ -499,7 +515,7 @@ void registerConstraints(PluginRegistrar& registrar) {
         auto robot = robotResource(ctx);
         const Foot& left = robot->foot("left", ctx.instance_name);
         const Foot& right = robot->foot("right", ctx.instance_name);
-        return single(std::make_shared<FeetLateralDistance>(robot->model, left, right),
+        return single(ctx, std::make_shared<FeetLateralDistance>(robot->model, left, right),
                       p.getDouble("min_distance"), kInf);
       },
       exampleConfig("constraints: [{plugin: feet_lateral_distance, min_distance: 0.12}]", {}));
@@ -514,7 +530,7 @@ void registerConstraints(PluginRegistrar& registrar) {
       [](const BuildContext& ctx, const Params& p) {
         auto robot = robotResource(ctx);
         const double height = standingComHeight(*robot);
-        return single(std::make_shared<ComHeight>(), p.getDouble("fraction") * height, kInf);
+        return single(ctx, std::make_shared<ComHeight>(), p.getDouble("fraction") * height, kInf);
       },
       exampleConfig("constraints: [{plugin: com_height_bound, fraction: 0.6}]", {kCom}));
 }
