@@ -1,0 +1,135 @@
+// Tasks on small blocks of variables with AD derivatives: swing_height (paper
+// Sec. III-F) and base_angular_velocity (reference settings).
+#include <memory>
+
+#include "ocelot/error.hpp"
+#include "ocelot/walking/variables.hpp"
+#include "task_component.hpp"
+#include "task_functions.hpp"
+#include "tasks.hpp"
+
+namespace ocelot::walking::tasks {
+namespace {
+
+// ---- swing_height -------------------------------------------------------------------
+
+// sum_i 1/2 ((height(p_i) - h*) |[e1 e2]^T u_p,i|)^2, height = e3^T p (the paper's) or
+// the height above a walking surface. The paper's term is the norm (not squared),
+// which is not differentiable where the planar velocity vanishes, i.e. at every
+// point in contact; squaring keeps its two minima (planar velocity zero, or height
+// at h*) and makes it smooth.
+class SwingHeight final : public TaskComponent {
+ public:
+  SwingHeight(const BuildContext& ctx, const Params& p)
+      : TaskComponent(ctx, p, 1000.0 * kReferenceToOurWeight) {
+    requirePoints();
+    height_ = p.getDouble("height");
+    if (p.has("surface")) {
+      try {
+        surface_ = ctx.resources->get<WalkingSurface>(p.getString("surface"), instance_);
+      } catch (const ConfigError& e) {
+        p.fail("surface", e.what());
+      }
+    }
+  }
+
+  void bind(const VariableLayout& layout) override {
+    std::vector<FunctionInput> in;
+    std::vector<std::vector<int>> blocks;
+    for (const Foot& f : robot_->feet)
+      for (int i = 0; i < static_cast<int>(f.points.size()); ++i) {
+        const int first = 3 * static_cast<int>(in.size());
+        in.push_back(input(layout, pointPosition(f.name, i), 3));
+        in.push_back(input(layout, pointVelocityControl(f.name, i), 3));
+        blocks.push_back({first, first + 1, first + 2, first + 3, first + 4, first + 5});
+      }
+    const double h = height_;
+    if (surface_) {
+      std::shared_ptr<const WalkingSurface> s = surface_;
+      function_ = makeBlockSum<6>("swing_height", in, blocks,
+                                  [h, s](int, const auto* z, const KnotContext&) {
+                                    const auto d = surfaceHeight(*s, z) - h;
+                                    return 0.5 * d * d * (z[3] * z[3] + z[4] * z[4]);
+                                  });
+    } else {
+      function_ =
+          makeBlockSum<6>("swing_height", in, blocks, [h](int, const auto* z, const KnotContext&) {
+            const auto d = z[2] - h;
+            return 0.5 * d * d * (z[3] * z[3] + z[4] * z[4]);
+          });
+    }
+  }
+
+ private:
+  double height_ = 0.0;
+  std::shared_ptr<const WalkingSurface> surface_;
+};
+
+// ---- base_angular_velocity ----------------------------------------------------------
+
+// 1/2 sum_a W_a omega_B,a^2 with omega_B = 2 G(rho) u_rho (body coordinates), the map
+// the momentum-consistency constraint uses (paper eq. 10c).
+class BaseAngularVelocity final : public TaskComponent {
+ public:
+  BaseAngularVelocity(const BuildContext& ctx, const Params& p)
+      : TaskComponent(ctx, p, 0.1 * kReferenceToOurWeight) {
+    weights_ = vector3(p, "weights");
+  }
+
+  void bind(const VariableLayout& layout) override {
+    std::vector<FunctionInput> in = {input(layout, kBaseQuaternion, 4),
+                                     input(layout, kBaseQuaternionRate, 4)};
+    const Eigen::Vector3d w = weights_;
+    function_ =
+        makeBlockSum<8>("base_angular_velocity", in, {{0, 1, 2, 3, 4, 5, 6, 7}},
+                        [w](int, const auto* z, const KnotContext&) {
+                          using T = std::decay_t<decltype(z[0])>;
+                          T omega[3];
+                          bodyAngularVelocity(z, z + 4, omega);
+                          return 0.5 * (w[0] * omega[0] * omega[0] + w[1] * omega[1] * omega[1] +
+                                        w[2] * omega[2] * omega[2]);
+                        });
+  }
+
+ private:
+  Eigen::Vector3d weights_;
+};
+
+}  // namespace
+
+void registerMotionTasks(PluginRegistrar& r) {
+  const ExampleVariables points = examplePointVariables("p", "up", "[0.05, 0.1, 0.06]");
+  r.addComponent(
+      PluginKind::Cost, "swing_height",
+      "Moving contact points at a swing height, sum 1/2 ((z_i - h*) |u_p,i planar|)^2 (paper "
+      "III-F, squared); default weight 10000 (reference 1000 x 10, our quadrature weights knots "
+      "by dt)",
+      Schema()
+          .withDefault("height", ParamType::Double, "0.02", "desired swing height h* [m]")
+          .nonNegative()
+          .optional("surface", ParamType::String,
+                    "name of a walking-surface resource: measure the height above it, h(p), "
+                    "instead of the world z of the paper (default: world z)"),
+      factory<SwingHeight>(),
+      exampleConfig("variables:\n" + points.variables + "dynamics:\n" + points.dynamics +
+                    "costs:\n  - {plugin: swing_height}\n"));
+  r.addComponent(
+      PluginKind::Cost, "base_angular_velocity",
+      "Regularises the base angular velocity, 1/2 |2 G(rho) u_rho|^2_W (reference settings); "
+      "default weight 1 (reference 0.1 x 10, our quadrature weights knots by dt)",
+      Schema()
+          .withDefault("weights", ParamType::DoubleList, "[1, 1, 1]",
+                       "per-axis weights W (base body frame)")
+          .size(3)
+          .nonNegative(),
+      factory<BaseAngularVelocity>(),
+      exampleConfig(
+          "variables:\n"
+          "  - {name: base_q, kind: state, size: 4, initial_guess: [0.99, 0.05, -0.1, 0.02]}\n"
+          "  - {name: base_qdot, kind: control, size: 4, initial_guess: [0.01, 0.2, -0.1, "
+          "0.3]}\n"
+          "dynamics:\n  - {plugin: single_integrator, state: base_q, control: base_qdot}\n"
+          "costs:\n  - {plugin: base_angular_velocity}\n"));
+}
+
+}  // namespace ocelot::walking::tasks
