@@ -6,7 +6,7 @@ function(ocelot_walking_robot_test name)
   # examples.cpp provides the problem builders the plugins' example configs use.
   add_executable(${name} ${ARGN} ${walking_robot_dir}/examples.cpp)
   target_link_libraries(${name} PRIVATE ocelot_core ocelot_walking ocelot_robot GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${walking_robot_dir})
+  target_include_directories(${name} PRIVATE ${walking_robot_dir} ${PROJECT_SOURCE_DIR}/tests/core)
   target_compile_definitions(${name} PRIVATE OCELOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The plugins the test configs load.
   foreach(plugin walking_robot examples basic trapezoidal multiple_shooting ipopt)
@@ -19,5 +19,7 @@ endfunction()
 
 ocelot_walking_robot_test(walking_robot_tests
   test_urdf_robot.cpp test_floating_base.cpp test_constraints.cpp)
-# Own executable: it replaces the global operator new to count allocations.
+# Own executable: it interposes malloc to count allocations; exported so that the dlopen-ed
+# plugins resolve malloc to it.
 ocelot_walking_robot_test(walking_robot_allocation_tests test_allocation.cpp)
+set_target_properties(walking_robot_allocation_tests PROPERTIES ENABLE_EXPORTS ON)

@@ -21,6 +21,7 @@
 #include "ocelot/robot/model.hpp"
 #include "ocelot/walking/resources.hpp"
 #include "ocelot/walking/variables.hpp"
+#include "test_support.hpp"  // tests/core: expectErrorContaining
 #include "walking_robot.hpp"
 
 namespace walking_test {
@@ -172,7 +173,8 @@ inline void set(const Problem& s, std::vector<double>& z, const std::string& nam
   ASSERT_EQ(info.spec.size, v.size()) << name;
   for (int i = 0; i < v.size(); ++i) z[info.offset + i] = v[i];
 }
-inline Eigen::VectorXd get(const Problem& s, const std::vector<double>& z, const std::string& name) {
+inline Eigen::VectorXd get(const Problem& s, const std::vector<double>& z,
+                           const std::string& name) {
   const VariableInfo& info = s.problem->layout.get(name);
   return Eigen::Map<const Eigen::VectorXd>(z.data() + info.offset, info.spec.size);
 }
@@ -184,22 +186,6 @@ inline unsigned testSeed(unsigned fallback = 20261214u) {
     seed = static_cast<unsigned>(std::stoul(env));
   std::printf("[ seed     ] %u (set OCELOT_TEST_SEED to reproduce)\n", seed);
   return seed;
-}
-
-template <class E = std::exception>
-void expectError(const std::function<void()>& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-  } catch (const E& e) {
-    const std::string msg = e.what();
-    for (const auto& p : parts)
-      EXPECT_NE(msg.find(p), std::string::npos) << "message lacks '" << p << "':\n" << msg;
-    return;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-    return;
-  }
-  ADD_FAILURE() << "no exception thrown";
 }
 
 }  // namespace walking_test

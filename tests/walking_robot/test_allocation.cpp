@@ -1,64 +1,57 @@
 // No allocation in evaluate / jacobian / hessian after createData(), for every function of
-// the walking_robot plugins (counted with a replaced global operator new; this file is its
-// own executable so the replacement affects nothing else).
+// the walking_robot plugins. This binary interposes malloc and friends, so Eigen's heap
+// temporaries (Eigen calls malloc directly) and operator new (which calls malloc) inside the
+// dlopen-ed plugin are counted; it is its own executable so nothing else is affected.
 #include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cstddef>
 
 #include "support.hpp"
+
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t n, size_t size);
+void* __libc_realloc(void* p, size_t size);
+void* __libc_memalign(size_t alignment, size_t size);
+void __libc_free(void* p);
+}
 
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
-
-void* allocate(std::size_t size) {
+void note() {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* allocateAligned(std::size_t size, std::align_val_t align) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
 }
 }  // namespace
 
-void* operator new(std::size_t size) {
-  return allocate(size);
+extern "C" {
+void* malloc(size_t size) {
+  note();
+  return __libc_malloc(size);
 }
-void* operator new[](std::size_t size) {
-  return allocate(size);
+void* calloc(size_t n, size_t size) {
+  note();
+  return __libc_calloc(n, size);
 }
-void* operator new(std::size_t size, std::align_val_t a) {
-  return allocateAligned(size, a);
+void* realloc(void* p, size_t size) {
+  note();
+  return __libc_realloc(p, size);
 }
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return allocateAligned(size, a);
+void free(void* p) {
+  __libc_free(p);
 }
-void operator delete(void* p) noexcept {
-  std::free(p);
+int posix_memalign(void** out, size_t alignment, size_t size) {
+  note();
+  *out = __libc_memalign(alignment, size);
+  return *out ? 0 : 12;  // ENOMEM
 }
-void operator delete[](void* p) noexcept {
-  std::free(p);
+void* aligned_alloc(size_t alignment, size_t size) {
+  note();
+  return __libc_memalign(alignment, size);
 }
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
+void* memalign(size_t alignment, size_t size) {
+  note();
+  return __libc_memalign(alignment, size);
 }
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
 }
 
 namespace walking_test {
@@ -83,6 +76,11 @@ void expectNoAllocation(const std::string& robot) {
     }
     g_counting = false;
     EXPECT_EQ(g_allocations.load(), 0) << fn.f->name();
+    // The counter works: a vector allocates.
+    g_counting = true;
+    std::vector<double> probe(5);
+    g_counting = false;
+    EXPECT_GT(g_allocations.load(), 0) << "malloc is not interposed";
     ++checked;
   }
   EXPECT_EQ(checked, 1 + 1 + 2 + 1 + 1 + 1 + 2);  // six constraints (two feet) + two dynamics terms

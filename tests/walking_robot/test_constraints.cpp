@@ -384,12 +384,12 @@ TEST(RobotConstraints, ContactJacobianReachesTheBaseAndThatLegOnly) {
 
 TEST(RobotConstraintErrors, MissingVariablesFeetAndRanges) {
   // com is declared by another plugin: without it the constraint names what is missing.
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         build(problemConfig(lynxRobotConfig(), "constraints: [{plugin: com_consistency}]", {}));
       },
       {"com_consistency", "'com'"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         build(problemConfig(lynxRobotConfig(), "constraints: [{plugin: contact_kinematics}]",
                             {"left_0_p"}));
@@ -398,23 +398,23 @@ TEST(RobotConstraintErrors, MissingVariablesFeetAndRanges) {
   const std::string one_foot =
       "robot:\n  plugin: urdf_robot\n  urdf: $DATA/robots/lynx/model.urdf\n  joints: [l_knee]\n"
       "  feet: {left: {frame: l_sole, points: [[0, 0, 0]]}}\n";
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [&] { build(problemConfig(one_foot, "constraints: [{plugin: feet_lateral_distance}]", {})); },
       {"feet_lateral_distance", "no foot named 'right'"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         build(problemConfig(lynxRobotConfig(),
                             "constraints: [{plugin: com_height_bound, fraction: 1.5}]", {kCom}));
       },
       {"key 'fraction'", "out of range", "<= 1"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         build(problemConfig(lynxRobotConfig(),
                             "constraints: [{plugin: feet_lateral_distance, min_distance: .nan}]",
                             {}));
       },
       {"key 'min_distance'", "NaN"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         build(
             problemConfig(lynxRobotConfig(), "constraints: [{plugin: unit_quaternion, x: 1}]", {}));

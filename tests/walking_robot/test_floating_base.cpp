@@ -188,41 +188,44 @@ TEST(FloatingBase, VelocityLimitsByNameAndPattern) {
 }
 
 TEST(FloatingBaseErrors, PositionLimits) {
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] { lynxBase("position_limits: {l_knee: [0, -90]}"); },
       {"key 'position_limits'", "joint 'l_knee'", "lower 0 must be below upper -90"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] { lynxBase("position_limits: {l_kne: [-90, 0]}"); },
       {"key 'position_limits'", "'l_kne' is not a controlled joint", "did you mean 'l_knee'"});
-  expectError<ConfigError>([] { lynxBase("position_limits: {l_knee: -90}"); },
-                           {"key 'position_limits'", "expected [lower, upper]"});
-  expectError<ConfigError>([] { lynxBase("position_limits: {l_knee: [.nan, 0]}"); },
-                           {"key 'position_limits'", "not a finite number"});
+  expectErrorContaining<ConfigError>([] { lynxBase("position_limits: {l_knee: -90}"); },
+                                     {"key 'position_limits'", "expected [lower, upper]"});
+  expectErrorContaining<ConfigError>([] { lynxBase("position_limits: {l_knee: [.nan, 0]}"); },
+                                     {"key 'position_limits'", "not a finite number"});
   // The standing posture (shoulder roll 0.2 rad = 11.46 deg) must stay inside.
-  expectError<ConfigError>([] { lynxBase("position_limits: {l_shoulder_roll: [15, 150]}"); },
-                           {"key 'position_limits'", "joint 'l_shoulder_roll' = 11.4592 deg",
-                            "outside its limits [15, 150] deg"});
+  expectErrorContaining<ConfigError>(
+      [] { lynxBase("position_limits: {l_shoulder_roll: [15, 150]}"); },
+      {"key 'position_limits'", "joint 'l_shoulder_roll' = 11.4592 deg",
+       "outside its limits [15, 150] deg"});
 }
 
 TEST(FloatingBaseErrors, VelocityLimits) {
-  expectError<ConfigError>([] { lynxBase("velocity_limits: {'l_*': 1, '*_knee': 2}"); },
-                           {"key 'velocity_limits'", "joint 'l_knee' matches both", "own entry"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
+      [] { lynxBase("velocity_limits: {'l_*': 1, '*_knee': 2}"); },
+      {"key 'velocity_limits'", "joint 'l_knee' matches both", "own entry"});
+  expectErrorContaining<ConfigError>(
       [] { lynxBase("velocity_limits: {'*_wrist': 1}"); },
       {"key 'velocity_limits'", "pattern '*_wrist' matches no controlled joint"});
-  expectError<ConfigError>([] { lynxBase("velocity_limits: {l_knee: 0}"); },
-                           {"key 'velocity_limits'", "'l_knee': the bound must be positive"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
+      [] { lynxBase("velocity_limits: {l_knee: 0}"); },
+      {"key 'velocity_limits'", "'l_knee': the bound must be positive"});
+  expectErrorContaining<ConfigError>(
       [] { lynxBase("velocity_limits: {l_kne: 1}"); },
       {"key 'velocity_limits'", "'l_kne' is not a controlled joint", "did you mean 'l_knee'"});
-  expectError<ConfigError>([] { lynxBase("velocity_limits: {l_knee: fast}"); },
-                           {"key 'velocity_limits'", "expected a number, got 'fast'"});
-  expectError<ConfigError>([] { lynxBase("default_velocity_limit: -1"); },
-                           {"key 'default_velocity_limit'", "out of range"});
+  expectErrorContaining<ConfigError>([] { lynxBase("velocity_limits: {l_knee: fast}"); },
+                                     {"key 'velocity_limits'", "expected a number, got 'fast'"});
+  expectErrorContaining<ConfigError>([] { lynxBase("default_velocity_limit: -1"); },
+                                     {"key 'default_velocity_limit'", "out of range"});
 }
 
 TEST(FloatingBaseErrors, NeedsTheRobot) {
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         build(
             "horizon: {intervals: 2, dt: 0.1}\ndynamics: [{plugin: floating_base}]\n"

@@ -127,9 +127,10 @@ TEST(UrdfRobot, IcubStandsWithYawPiSinceItsRootXPointsBackward) {
 TEST(UrdfRobot, IcubReferencePostureNeedsALevelledBase) {
   SKIP_WITHOUT_ICUB();
   // With a level base, the reference posture's soles are pitched by 13.7 degrees.
-  expectError<ConfigError>([] { buildRobot(icubRobot(kIcubReferencePosture)); },
-                           {"key 'initial_posture'", "foot 'left' (l_sole) is tilted by 13.7",
-                            "foot 'right' (r_sole) is tilted by 13.7", "level_soles"});
+  expectErrorContaining<ConfigError>(
+      [] { buildRobot(icubRobot(kIcubReferencePosture)); },
+      {"key 'initial_posture'", "foot 'left' (l_sole) is tilted by 13.7",
+       "foot 'right' (r_sole) is tilted by 13.7", "level_soles"});
   Problem s = buildRobot(icubRobot(kIcubReferencePosture, "  base_orientation: level_soles\n"));
   Standing st(s);
   for (const Foot& f : st.robot->feet) {
@@ -174,30 +175,30 @@ TEST(UrdfRobot, DegreesAreTheDefaultUnitAndLockedJointsMoveTheModel) {
 }
 
 TEST(UrdfRobot, PrismaticJointValuesAreMetresWhateverTheAngleUnit) {
-  // branchy.urdf (tests/robot/data) has a prismatic joint `slider` and a sole frame.
-  const std::string r =
-      "robot:\n  plugin: urdf_robot\n  urdf: $DATA/tests/robot/data/branchy.urdf\n"
-      "  base_link: trunk\n  joints: [slider, leg_1]\n"
-      "  initial_posture: {slider: 0.05, leg_1: 0}\n"
-      "  feet: {left: {frame: sole, points: [[0, 0, 0]]}}\n";
-  try {
-    Problem s = buildRobot(r);
-    auto robot = robotOf(s);
-    EXPECT_DOUBLE_EQ(robot->initial_q[7 + robot->model->jointIndex("slider")], 0.05);
-  } catch (const ConfigError& e) {
-    // The branchy sole may be tilted in this posture; the unit is what is tested here.
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.find("slider"), std::string::npos) << msg;
-  }
+  // branchy.urdf (tests/robot/data) has a prismatic joint `slider` and a sole frame; its
+  // sole is not level with a level trunk, so the base levels it.
+  auto branchy = [](const std::string& posture) {
+    return "robot:\n  plugin: urdf_robot\n  urdf: $DATA/tests/robot/data/branchy.urdf\n"
+           "  base_link: trunk\n  joints: [slider, leg_1]\n  base_orientation: level_soles\n"
+           "  initial_posture: " +
+           posture + "\n  feet: {left: {frame: sole, points: [[0, 0, 0]]}}\n";
+  };
+  Problem s = buildRobot(branchy("{slider: 0.05, leg_1: 20}"));
+  auto robot = robotOf(s);
+  EXPECT_DOUBLE_EQ(robot->initial_q[7 + robot->model->jointIndex("slider")], 0.05);
+  EXPECT_NEAR(robot->initial_q[7 + robot->model->jointIndex("leg_1")], 20 * kDeg, 1e-15);
+  expectErrorContaining<ConfigError>(
+      [&] { buildRobot(branchy("{slider: 0.2}")); },
+      {"joint 'slider' = 0.2 m", "outside its URDF limits [-0.1, 0.1] m"});
 }
 
 // ---- bad input, by message ----------------------------------------------------------------------
 
 TEST(UrdfRobotErrors, MissingFileNamesKeyAndFile) {
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] { buildRobot(lynxWith("$DATA/robots/lynx/model.urdf", "/nonexistent/robot.urdf")); },
       {"key 'urdf'", "urdf_robot", "'/nonexistent/robot.urdf' does not exist"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] { buildRobot(lynxWith("$DATA/robots/lynx/model.urdf", "missing.urdf")); },
       {"key 'urdf'", "/missing.urdf' does not exist", "resolved against the config directory"});
 }
@@ -205,27 +206,28 @@ TEST(UrdfRobotErrors, MissingFileNamesKeyAndFile) {
 TEST(UrdfRobotErrors, MalformedFileNamesKeyAndFile) {
   const std::string path = (std::filesystem::temp_directory_path() / "ocelot_w1_bad.urdf").string();
   std::ofstream(path) << "<robot name='x'><link name='a'></robot";
-  expectError<ConfigError>([&] { buildRobot(lynxWith("$DATA/robots/lynx/model.urdf", path)); },
-                           {"key 'urdf'", "malformed URDF file '" + path + "'"});
+  expectErrorContaining<ConfigError>(
+      [&] { buildRobot(lynxWith("$DATA/robots/lynx/model.urdf", path)); },
+      {"key 'urdf'", "malformed URDF file '" + path + "'"});
 }
 
 TEST(UrdfRobotErrors, UnknownJointAndBaseLink) {
-  expectError<ConfigError>([] { buildRobot(lynxWith("torso_roll,", "torso_rol,")); },
-                           {"key 'joints'", "unknown joint 'torso_rol'", "torso_roll"});
-  expectError<ConfigError>([] { buildRobot(lynxWith("torso_roll,", "torso_pitch,")); },
-                           {"key 'joints'", "'torso_pitch' is listed twice"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>([] { buildRobot(lynxWith("torso_roll,", "torso_rol,")); },
+                                     {"key 'joints'", "unknown joint 'torso_rol'", "torso_roll"});
+  expectErrorContaining<ConfigError>([] { buildRobot(lynxWith("torso_roll,", "torso_pitch,")); },
+                                     {"key 'joints'", "'torso_pitch' is listed twice"});
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(lynxWith("  angle_unit: rad\n", "  angle_unit: rad\n  base_link: pelvis\n"));
       },
       {"key 'base_link'", "unknown base link 'pelvis'"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(
             lynxWith("  angle_unit: rad\n", "  angle_unit: rad\n  locked_joints: {neck: 0}\n"));
       },
       {"key 'locked_joints'", "unknown joint 'neck'"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(
             lynxWith("  angle_unit: rad\n", "  angle_unit: rad\n  locked_joints: {l_knee: 0}\n"));
@@ -234,26 +236,26 @@ TEST(UrdfRobotErrors, UnknownJointAndBaseLink) {
 }
 
 TEST(UrdfRobotErrors, FootFrameMissingFromTheUrdf) {
-  expectError<ConfigError>([] { buildRobot(lynxWith("frame: l_sole", "frame: l_sol")); },
-                           {"key 'feet'", "unknown frame 'l_sol'", "l_sole"});
+  expectErrorContaining<ConfigError>([] { buildRobot(lynxWith("frame: l_sole", "frame: l_sol")); },
+                                     {"key 'feet'", "unknown frame 'l_sol'", "l_sole"});
 }
 
 TEST(UrdfRobotErrors, FeetSyntax) {
-  expectError<ConfigError>([] { buildRobot(lynxWith("    left:", "    middle:")); },
-                           {"key 'feet'", "unknown foot 'middle'", "'left' and 'right'"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>([] { buildRobot(lynxWith("    left:", "    middle:")); },
+                                     {"key 'feet'", "unknown foot 'middle'", "'left' and 'right'"});
+  expectErrorContaining<ConfigError>(
       [] { buildRobot(lynxWith("rectangle: {x: [0.08, -0.08]", "rectangle: {x: [-0.08, 0.08]")); },
       {"key 'feet'", "foot 'left'", "'x' is [front, back]", "-0.08 must be greater than 0.08"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(lynxWith("{frame: l_sole, rectangle",
                             "{frame: l_sole, points: [[0, 0, 0]], rectangle"));
       },
       {"key 'feet'", "exactly one of 'points' and 'rectangle'"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] { buildRobot(lynxWith("{frame: l_sole, rectangle", "{frme: l_sole, rectangle")); },
       {"key 'feet'", "unknown key 'frme'", "did you mean 'frame'"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(
             lynxWith("{frame: r_sole, rectangle: {x: [0.08, -0.08], y: [0.04, -0.04], z: 0}}",
@@ -263,7 +265,7 @@ TEST(UrdfRobotErrors, FeetSyntax) {
 }
 
 TEST(UrdfRobotErrors, ContactPointsNotCoplanarWithTheSole) {
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(
             lynxWith("{frame: r_sole, rectangle: {x: [0.08, -0.08], y: [0.04, -0.04], z: 0}}",
@@ -276,29 +278,29 @@ TEST(UrdfRobotErrors, ContactPointsNotCoplanarWithTheSole) {
 
 TEST(UrdfRobotErrors, PostureOutsideTheJointLimits) {
   // lynx knee limits [-2.1, 0] rad.
-  expectError<ConfigError>([] { buildRobot(lynxWith("l_knee: -0.6", "l_knee: 0.2")); },
-                           {"key 'initial_posture'", "joint 'l_knee' = 0.2 rad",
-                            "outside its URDF limits [-2.1, 0] rad"});
+  expectErrorContaining<ConfigError>([] { buildRobot(lynxWith("l_knee: -0.6", "l_knee: 0.2")); },
+                                     {"key 'initial_posture'", "joint 'l_knee' = 0.2 rad",
+                                      "outside its URDF limits [-2.1, 0] rad"});
   // In degrees (the default unit) the message uses degrees.
   std::string deg = lynxWith("  angle_unit: rad\n", "");
   deg.replace(deg.find("l_knee: -0.6"), 12, "l_knee: 5");
-  expectError<ConfigError>([&] { buildRobot(deg); },
-                           {"key 'initial_posture'", "joint 'l_knee' = 5 deg",
-                            "outside its URDF limits [-120.321, 0] deg"});
+  expectErrorContaining<ConfigError>([&] { buildRobot(deg); },
+                                     {"key 'initial_posture'", "joint 'l_knee' = 5 deg",
+                                      "outside its URDF limits [-120.321, 0] deg"});
 }
 
 TEST(UrdfRobotErrors, IcubZeroElbowIsOutsideItsLimit) {
   SKIP_WITHOUT_ICUB();
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] { buildRobot(icubRobot("{}")); },
       {"key 'initial_posture'", "joint 'l_elbow' = 0 deg", "outside its URDF limits [15", "106"});
 }
 
 TEST(UrdfRobotErrors, UnknownOrUncontrolledPostureJoint) {
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] { buildRobot(lynxWith("l_knee: -0.6", "l_kne: -0.6")); },
       {"key 'initial_posture'", "unknown joint 'l_kne'", "did you mean 'l_knee'"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(
             "robot:\n  plugin: urdf_robot\n  urdf: $DATA/robots/lynx/model.urdf\n"
@@ -309,23 +311,25 @@ TEST(UrdfRobotErrors, UnknownOrUncontrolledPostureJoint) {
 }
 
 TEST(UrdfRobotErrors, NotANumber) {
-  expectError<ConfigError>([] { buildRobot(lynxWith("l_knee: -0.6", "l_knee: .nan")); },
-                           {"key 'initial_posture'", "joint 'l_knee'", "not a finite number"});
-  expectError<ConfigError>([] { buildRobot(lynxWith("l_knee: -0.6", "l_knee: bent")); },
-                           {"key 'initial_posture'", "joint 'l_knee'", "expected a number"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
+      [] { buildRobot(lynxWith("l_knee: -0.6", "l_knee: .nan")); },
+      {"key 'initial_posture'", "joint 'l_knee'", "not a finite number"});
+  expectErrorContaining<ConfigError>(
+      [] { buildRobot(lynxWith("l_knee: -0.6", "l_knee: bent")); },
+      {"key 'initial_posture'", "joint 'l_knee'", "expected a number"});
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(
             lynxWith("y: [0.04, -0.04], z: 0}}\n    right", "y: [.nan, -0.04], z: 0}}\n    right"));
       },
       {"key 'feet'", "foot 'left'", "not a finite number"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(
             lynxWith("  angle_unit: rad\n", "  angle_unit: rad\n  locked_joints: {neck: .inf}\n"));
       },
       {"key 'locked_joints'"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(lynxWith("guess_translation: [0.05, 0, 0]", "guess_translation: [.nan, 0, 0]"));
       },
@@ -334,7 +338,7 @@ TEST(UrdfRobotErrors, NotANumber) {
 
 TEST(UrdfRobotErrors, TiltedFootIsNamed) {
   // The right ankle pitched by 0.3 rad more than the walking posture: only the right sole tilts.
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
       [] { buildRobot(lynxWith("r_ankle_pitch: 0.3", "r_ankle_pitch: 0.6")); },
       {"key 'initial_posture'", "foot 'right' (r_sole) is tilted by 17.18", "within 1 deg"});
   try {
@@ -347,15 +351,16 @@ TEST(UrdfRobotErrors, TiltedFootIsNamed) {
 }
 
 TEST(UrdfRobotErrors, SchemaChecksUnitAndSizes) {
-  expectError<ConfigError>([] { buildRobot(lynxWith("angle_unit: rad", "angle_unit: grad")); },
-                           {"key 'angle_unit'", "not one of: deg, rad"});
-  expectError<ConfigError>(
+  expectErrorContaining<ConfigError>(
+      [] { buildRobot(lynxWith("angle_unit: rad", "angle_unit: grad")); },
+      {"key 'angle_unit'", "not one of: deg, rad"});
+  expectErrorContaining<ConfigError>(
       [] {
         buildRobot(lynxWith("guess_translation: [0.05, 0, 0]", "guess_translation: [0.05, 0]"));
       },
       {"key 'guess_translation'", "expected 3 elements"});
-  expectError<ConfigError>([] { buildRobot(lynxWith("  feet:", "  fet:")); },
-                           {"unknown key 'fet'", "did you mean 'feet'"});
+  expectErrorContaining<ConfigError>([] { buildRobot(lynxWith("  feet:", "  fet:")); },
+                                     {"unknown key 'fet'", "did you mean 'feet'"});
 }
 
 }  // namespace

@@ -159,7 +159,7 @@ class MomentumConsistency final : public BlockFunction {
     const int nq = model_->nq();
     robot::centroidalMomentumJacobian(*model_, d.robot.data(), d.Jh);
     const auto Ja = d.Jh.bottomRows<3>();
-    const auto Jw = Ja.middleCols<3>(nq + 3);  // d h_ang / d omega
+    const Eigen::Matrix3d Jw = Ja.middleCols<3>(nq + 3);  // d h_ang / d omega
     const quat::Vec4 rho = Map<const quat::Vec4>(z + kRho), u = Map<const quat::Vec4>(z + uRho());
     d.J.middleCols<3>(3).setIdentity();
     d.J.middleCols<4>(kRho) = -(Ja.middleCols<4>(3) + Jw * (2.0 * quat::rateMapJacobian(u)));
@@ -179,19 +179,24 @@ class MomentumConsistency final : public BlockFunction {
     const quat::Mat34 Twu = 2.0 * quat::rateMap(rho);        // d omega / d u_rho
     // d h_ang / d omega = the angular rows of the CMM's omega columns.
     const Vector3d g = d.cmm.bottomRows<3>().middleCols<3>(3).transpose() * d.lambda.tail<3>();
-    // Robot blocks: rho (q 3..6), s (q 7..), omega (nu 3..5), sdot (nu 6..).
+    // Robot blocks: rho (q 3..6), s (q 7..), omega (nu 3..5), sdot (nu 6..). Fixed-size
+    // blocks and noalias() products into the destination: no temporaries on the heap.
     const int qr = 3, qs = 7, nr = nq + 3, ns = nq + 6;
-    const auto H = [&](int r, int c, int rows, int cols) { return d.Hh.block(r, c, rows, cols); };
+    const auto& Hh = d.Hh;
     // Local Hessian of w^T h_ang(q(z), nu(z)), then negated: T^T Hh T + sum g d2 omega.
     d.H.block<4, 4>(kRho, kRho) =
-        -(H(qr, qr, 4, 4) + Twr.transpose() * H(nr, qr, 3, 4) + H(qr, nr, 4, 3) * Twr);
-    d.H.block(kS, kRho, n, 4) = -(H(qs, qr, n, 4) + H(qs, nr, n, 3) * Twr);
-    d.H.block(kS, kS, n, n) = -H(qs, qs, n, n);
+        -(Hh.block<4, 4>(qr, qr) + Twr.transpose() * Hh.block<3, 4>(nr, qr) +
+          Hh.block<4, 3>(qr, nr) * Twr);
+    auto Hsr = d.H.block(kS, kRho, n, 4);
+    Hsr = -Hh.block(qs, qr, n, 4);
+    Hsr.noalias() -= Hh.block(qs, nr, n, 3) * Twr;
+    d.H.block(kS, kS, n, n) = -Hh.block(qs, qs, n, n);
     d.H.block<4, 4>(uRho(), kRho) =
-        -(Twu.transpose() * H(nr, qr, 3, 4) + 2.0 * quat::rateMapCross(g));
-    d.H.block(uRho(), kS, 4, n) = -(Twu.transpose() * H(nr, qs, 3, n));
-    d.H.block(uS(), kRho, n, 4) = -H(ns, qr, n, 4);
-    d.H.block(uS(), kS, n, n) = -H(ns, qs, n, n);
+        -(Twu.transpose() * Hh.block<3, 4>(nr, qr) + 2.0 * quat::rateMapCross(g));
+    const Eigen::Matrix<double, 4, 3> minusTwuT = -Twu.transpose();
+    d.H.block(uRho(), kS, 4, n).noalias() = minusTwuT * Hh.block(nr, qs, 3, n);
+    d.H.block(uS(), kRho, n, 4) = -Hh.block(ns, qr, n, 4);
+    d.H.block(uS(), kS, n, n) = -Hh.block(ns, qs, n, n);
   }
 
  private:
