@@ -252,6 +252,18 @@ Setup build(const std::string& yaml) {
   return buildSetup(c, registry());
 }
 
+void expectBuildError(const std::string& model, const std::string& costs,
+                      std::initializer_list<std::string> parts, const std::string& extra) {
+  const std::string yaml = problemYaml(model, costs, extra);
+  expectErrorContaining<ConfigError>([&] { build(yaml); }, parts);
+}
+
+void replaceOnce(std::string& s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  s.replace(at, from.size(), to);
+}
+
 double* Knot::var(const std::string& name) {
   return z.data() + problem->layout.get(name).offset;
 }
@@ -331,24 +343,31 @@ double timeJacobianHessian(const std::string& label, const OcpProblem& p, const 
   const double w = 1.0;
   std::vector<double> x = local;
   using clock = std::chrono::steady_clock;
-  int calls = 0;
-  const auto start = clock::now();
-  double elapsed = 0.0;
-  while (elapsed < 0.2 || calls < 50) {
-    // Move the point a little so that no cache short-cuts the work.
-    x[calls % x.size()] = local[calls % x.size()] + 1e-9 * (calls % 3);
-    f.jacobian(x.data(), ctx, data.get(), jv.data());
-    f.hessian(x.data(), ctx, data.get(), &w, hv.data());
-    ++calls;
-    elapsed = std::chrono::duration<double>(clock::now() - start).count();
+  // The machine is shared: report the fastest of several batches (each long enough
+  // to make the clock's resolution irrelevant), for the jacobian alone and with the
+  // hessian. Every call moves the point a little so that no cache short-cuts the
+  // work; jacobian and hessian of one call share the point, as in the transcription.
+  auto batch = [&](bool with_hessian) {
+    const int calls = 400;
+    const auto start = clock::now();
+    for (int c = 0; c < calls; ++c) {
+      x[c % x.size()] = local[c % x.size()] + 1e-9 * (1 + c % 3);
+      f.jacobian(x.data(), ctx, data.get(), jv.data());
+      if (with_hessian) f.hessian(x.data(), ctx, data.get(), &w, hv.data());
+    }
+    return 1e6 * std::chrono::duration<double>(clock::now() - start).count() / calls;
+  };
+  double jac = 1e300, both = 1e300;
+  for (int b = 0; b < 15; ++b) {
+    jac = std::min(jac, batch(false));
+    both = std::min(both, batch(true));
   }
-  const double us = 1e6 * elapsed / calls;
   std::printf(
-      "[ timing   ] %-28s jacobian+hessian per knot: %8.2f us (%d inputs, %d jac nnz, "
-      "%d hess nnz)\n",
-      label.c_str(), us, static_cast<int>(local.size()), f.jacobianSparsity().nnz(),
+      "[ timing   ] %-28s per knot: jacobian %7.2f us, jacobian+hessian %7.2f us (%d "
+      "inputs, %d jac nnz, %d hess nnz)\n",
+      label.c_str(), jac, both, static_cast<int>(local.size()), f.jacobianSparsity().nnz(),
       f.hessianSparsity().nnz());
-  return us;
+  return both;
 }
 
 }  // namespace ocelot::walking::test

@@ -95,4 +95,12 @@ void expectErrorContaining(const std::function<void()>& f,
   ADD_FAILURE() << "no exception thrown";
 }
 
+// Expects building problemYaml(model, costs, extra) to fail with a ConfigError whose
+// message contains every part.
+void expectBuildError(const std::string& model, const std::string& costs,
+                      std::initializer_list<std::string> parts, const std::string& extra = "");
+
+// Replaces the first occurrence of `from` (which must occur) in `s`.
+void replaceOnce(std::string& s, const std::string& from, const std::string& to);
+
 }  // namespace ocelot::walking::test

@@ -99,6 +99,15 @@ void expectNoAllocation(const std::string& model, const std::string& extra_costs
 
 }  // namespace
 
+TEST(Allocation, TheCounterSeesAllocations) {
+  g_allocations = 0;
+  g_counting = true;
+  auto* v = new std::vector<double>(100);
+  g_counting = false;
+  delete v;
+  EXPECT_GE(g_allocations.load(), 2);
+}
+
 TEST(Allocation, NoTaskAllocatesAfterCreateDataLynx) {
   expectNoAllocation("lynx", "  - {plugin: swing_height, name: above, surface: bumpy}\n",
                      "resources:\n  - {plugin: test_surface, name: bumpy, amplitude: 0.02}\n");

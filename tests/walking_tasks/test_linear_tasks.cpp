@@ -14,12 +14,6 @@ namespace {
 const char* kPoints[8][2] = {{"left", "0"},  {"left", "1"},  {"left", "2"},  {"left", "3"},
                              {"right", "0"}, {"right", "1"}, {"right", "2"}, {"right", "3"}};
 
-void replaceOnce(std::string& s, const std::string& from, const std::string& to) {
-  const size_t at = s.find(from);
-  ASSERT_NE(at, std::string::npos) << from;
-  s.replace(at, from.size(), to);
-}
-
 std::string pointName(int k, const char* suffix) {
   return std::string(kPoints[k][0]) + "_" + kPoints[k][1] + "_" + suffix;
 }
@@ -119,21 +113,16 @@ TEST(ContactCentroid, Derivatives) {
 }
 
 TEST(ContactCentroid, BadInput) {
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: contact_centroid, weights: [1, 2]}\n")); },
-      {"key 'weights'", "3"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: contact_centroid, growth: [1, -2, 0]}\n")); },
-      {"key 'growth'"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: contact_centroid, reference: [1, x, 0]}\n")); },
-      {"key 'reference'"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: contact_centroid, weight: -3}\n")); },
-      {"key 'weight'", ">= 0"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: contact_centroid, weight: heavy}\n")); },
-      {"key 'weight'", "finite number"});
+  expectBuildError("lynx", "  - {plugin: contact_centroid, weights: [1, 2]}\n",
+                   {"key 'weights'", "3"});
+  expectBuildError("lynx", "  - {plugin: contact_centroid, growth: [1, -2, 0]}\n",
+                   {"key 'growth'"});
+  expectBuildError("lynx", "  - {plugin: contact_centroid, reference: [1, x, 0]}\n",
+                   {"key 'reference'"});
+  expectBuildError("lynx", "  - {plugin: contact_centroid, weight: -3}\n",
+                   {"key 'weight'", ">= 0"});
+  expectBuildError("lynx", "  - {plugin: contact_centroid, weight: heavy}\n",
+                   {"key 'weight'", "finite number"});
   // A missing or mis-sized variable names the variable and the plugin instance.
   std::string y = problemYaml("lynx", "  - {plugin: contact_centroid}\n");
   replaceOnce(y, "name: right_3_p,", "name: right_3_q,");
@@ -192,12 +181,9 @@ TEST(ComVelocity, DerivativesAndBadInput) {
       "lynx",
       "  - {plugin: com_velocity, desired_velocity: [0.1, -0.02, 0.01], weights: [1, 2, 3]}\n"));
   expectDerivativesPass(s, 7101, 0.5);
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: com_velocity, weights: [1, -1, 1]}\n")); },
-      {"key 'weights'"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: com_velocity, desired_velocity: 0.05}\n")); },
-      {"key 'desired_velocity'"});
+  expectBuildError("lynx", "  - {plugin: com_velocity, weights: [1, -1, 1]}\n", {"key 'weights'"});
+  expectBuildError("lynx", "  - {plugin: com_velocity, desired_velocity: 0.05}\n",
+                   {"key 'desired_velocity'"});
   std::string y = problemYaml("lynx", "  - {plugin: com_velocity}\n");
   replaceOnce(y, "name: momentum, kind: state, size: 6, initial_guess: [0, 0, 0, 0, 0, 0]",
               "name: momentum, kind: state, size: 3, initial_guess: [0, 0, 0]");
@@ -227,6 +213,14 @@ TEST(ForceRegularization, ValueMinimumAndDerivatives) {
   k.set(pointName(2, "f"), {2.0, 2.0, 54.0});
   EXPECT_NEAR(evaluate(*s.problem, *t.function, k.z).value, 3.0 / 8.0 * 17.0, 1e-12);
   expectDerivativesPass(s, 7201, 0.5);
+  // A force variable missing from the problem is named with the plugin.
+  std::string y = problemYaml("lynx", "  - {plugin: force_regularization}\n");
+  replaceOnce(y, "name: left_2_f,", "name: left_2_force,");
+  replaceOnce(y, "state: left_2_f,", "state: left_2_force,");
+  expectErrorContaining<ConfigError>([&] { build(y); },
+                                     {"'left_2_f' is not declared", "force_regularization"});
+  expectBuildError("lynx", "  - {plugin: force_regularization, feet: [left]}\n",
+                   {"unknown key 'feet'"});
 }
 
 // ---- joint_regularization -----------------------------------------------------------
@@ -276,29 +270,19 @@ TEST(JointRegularization, OverridesAndDerivatives) {
 }
 
 TEST(JointRegularization, BadInput) {
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: joint_regularization, gains: {l_kne: 1}}\n")); },
-      {"key 'gains'", "l_kne", "l_knee"});
-  expectErrorContaining<ConfigError>(
-      [] {
-        build(problemYaml("lynx", "  - {plugin: joint_regularization, gains: {l_knee: -1}}\n"));
-      },
-      {"key 'gains'", "l_knee", ">= 0"});
-  expectErrorContaining<ConfigError>(
-      [] {
-        build(problemYaml("lynx", "  - {plugin: joint_regularization, weights: {l_knee: x}}\n"));
-      },
-      {"key 'weights'", "l_knee", "finite number"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: joint_regularization, posture: [0, 1]}\n")); },
-      {"key 'posture'"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: joint_regularization, gains_arms: -1}\n")); },
-      {"key 'gains_arms'"});
+  expectBuildError("lynx", "  - {plugin: joint_regularization, gains: {l_kne: 1}}\n",
+                   {"key 'gains'", "l_kne", "l_knee"});
+  expectBuildError("lynx", "  - {plugin: joint_regularization, gains: {l_knee: -1}}\n",
+                   {"key 'gains'", "l_knee", ">= 0"});
+  expectBuildError("lynx", "  - {plugin: joint_regularization, weights: {l_knee: x}}\n",
+                   {"key 'weights'", "l_knee", "finite number"});
+  expectBuildError("lynx", "  - {plugin: joint_regularization, posture: [0, 1]}\n",
+                   {"key 'posture'"});
+  expectBuildError("lynx", "  - {plugin: joint_regularization, gains_arms: -1}\n",
+                   {"key 'gains_arms'"});
   // A joint in no group needs an explicit gain.
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("neck", "  - {plugin: joint_regularization}\n")); },
-      {"key 'gains'", "joint 'neck_pitch' belongs to no group"});
+  expectBuildError("neck", "  - {plugin: joint_regularization}\n",
+                   {"key 'gains'", "joint 'neck_pitch' belongs to no group"});
   ocelot::Setup s =
       build(problemYaml("neck", "  - {plugin: joint_regularization, gains: {neck_pitch: 2}}\n"));
   Knot k = standingKnot(s);
@@ -321,6 +305,8 @@ TEST(PointVelocityControl, ValueAndDerivatives) {
   Evaluated e = evaluate(*s.problem, *t.function, k.z);
   EXPECT_NEAR(e.value, expected, 1e-13);
   EXPECT_NEAR(e.hessian(3 * 6 + 2, 3 * 6 + 2), 5.0, 1e-15);
+  expectBuildError("lynx", "  - {plugin: point_velocity_control, weights: [1, 1, 1, 1]}\n",
+                   {"key 'weights'"});
   ocelot::Setup w =
       build(problemYaml("lynx", "  - {plugin: point_velocity_control, weights: [2, 0, 1]}\n"));
   expectDerivativesPass(w, 7401, 0.5);

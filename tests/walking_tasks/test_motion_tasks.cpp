@@ -72,15 +72,11 @@ TEST(SwingHeight, DerivativesAndBadInput) {
   ocelot::Setup s = build(problemYaml("lynx", "  - {plugin: swing_height, height: 0.03}\n"));
   expectDerivativesPass(s, 9201, 0.1);
   expectDerivativesPass(s, 9202, 1.0);
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: swing_height, height: -0.01}\n")); },
-      {"key 'height'"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: swing_height, surface: ground}\n")); },
-      {"key 'surface'", "needs resource 'ground'"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: swing_height, surface: robot}\n")); },
-      {"key 'surface'", "not of the kind"});
+  expectBuildError("lynx", "  - {plugin: swing_height, height: -0.01}\n", {"key 'height'"});
+  expectBuildError("lynx", "  - {plugin: swing_height, surface: ground}\n",
+                   {"key 'surface'", "needs resource 'ground'"});
+  expectBuildError("lynx", "  - {plugin: swing_height, surface: robot}\n",
+                   {"key 'surface'", "not of the kind"});
 }
 
 // ---- base_angular_velocity ----------------------------------------------------------
@@ -144,7 +140,6 @@ TEST(BaseAngularVelocity, ValueMinimumAndDerivatives) {
   Evaluated e = evaluate(*s.problem, *t.function, k.z);
   EXPECT_NEAR(e.value, 0.0, 1e-15);
   expectDerivativesPass(s, 9401, 0.5);
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: base_angular_velocity, weights: [1, 2]}\n")); },
-      {"key 'weights'"});
+  expectBuildError("lynx", "  - {plugin: base_angular_velocity, weights: [1, 2]}\n",
+                   {"key 'weights'"});
 }

@@ -123,17 +123,12 @@ TEST(FrameOrientation, Derivatives) {
 }
 
 TEST(FrameOrientation, BadInput) {
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: frame_orientation, frame: neck_3}\n")); },
-      {"key 'frame'", "neck_3", "neck_2"});
-  expectErrorContaining<ConfigError>(
-      [] { build(problemYaml("lynx", "  - {plugin: frame_orientation, rpy: [0, 1]}\n")); },
-      {"key 'rpy'"});
+  expectBuildError("lynx", "  - {plugin: frame_orientation, frame: neck_3}\n",
+                   {"key 'frame'", "neck_3", "neck_2"});
+  expectBuildError("lynx", "  - {plugin: frame_orientation, rpy: [0, 1]}\n", {"key 'rpy'"});
   std::string y = problemYaml("lynx", "  - {plugin: frame_orientation}\n");
-  const std::string from = "name: base_q, kind: state, size: 4";
-  y.replace(y.find(from), from.size(), "name: base_quat, kind: state, size: 4");
-  const std::string st = "state: base_q,";
-  y.replace(y.find(st), st.size(), "state: base_quat,");
+  replaceOnce(y, "name: base_q, kind: state, size: 4", "name: base_quat, kind: state, size: 4");
+  replaceOnce(y, "state: base_q,", "state: base_quat,");
   expectErrorContaining<ConfigError>([&] { build(y); }, {"base_q", "frame_orientation"});
 }
 
@@ -177,6 +172,11 @@ TEST(FootYaw, ValueMinimumAndRuntimeParameter) {
   Knot ky = standingKnot(y);
   setYaw(ky, -0.4);
   EXPECT_NEAR(evaluate(*y.problem, *costOf(y, "foot_yaw").function, ky.z).value, 0.0, 1e-14);
+}
+
+TEST(FootYaw, BadInput) {
+  expectBuildError("lynx", "  - {plugin: foot_yaw, yaw: north}\n", {"key 'yaw'"});
+  expectBuildError("lynx", "  - {plugin: foot_yaw, weight: [1, 2]}\n", {"key 'weight'"});
 }
 
 TEST(FootYaw, DerivativesAndIcub) {

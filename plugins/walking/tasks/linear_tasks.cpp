@@ -333,7 +333,6 @@ void registerLinearTasks(PluginRegistrar& r) {
                     "  - {plugin: joint_regularization, name: joints_custom, gains: {torso_yaw: "
                     "2.0}, weights: {l_knee: 3.0}, posture: {r_knee: -0.5}}\n"));
 
-  const ExampleVariables controls = examplePointVariables("p", "up", "[0.05, 0.1, 0.01]");
   r.addComponent(
       PluginKind::Cost, "point_velocity_control",
       "Regularises the contact-point velocity controls, sum 1/2 |u_p,i|^2_W (reference settings' "
@@ -345,7 +344,7 @@ void registerLinearTasks(PluginRegistrar& r) {
           .size(3)
           .nonNegative(),
       factory<PointVelocityControl>(),
-      exampleConfig("variables:\n" + controls.variables + "dynamics:\n" + controls.dynamics +
+      exampleConfig("variables:\n" + positions.variables + "dynamics:\n" + positions.dynamics +
                     "costs:\n  - {plugin: point_velocity_control}\n"));
 }
 

@@ -34,28 +34,33 @@ class SwingHeight final : public TaskComponent {
   }
 
   void bind(const VariableLayout& layout) override {
+    // One block per point: the entries the term reads (p_z or all of p above a
+    // surface, and the two planar components of u_p).
     std::vector<FunctionInput> in;
     std::vector<std::vector<int>> blocks;
     for (const Foot& f : robot_->feet)
       for (int i = 0; i < static_cast<int>(f.points.size()); ++i) {
-        const int first = 3 * static_cast<int>(in.size());
+        const int p = 3 * static_cast<int>(in.size()), u = p + 3;
         in.push_back(input(layout, pointPosition(f.name, i), 3));
         in.push_back(input(layout, pointVelocityControl(f.name, i), 3));
-        blocks.push_back({first, first + 1, first + 2, first + 3, first + 4, first + 5});
+        if (surface_)
+          blocks.push_back({p, p + 1, p + 2, u, u + 1});
+        else
+          blocks.push_back({p + 2, u, u + 1});
       }
     const double h = height_;
     if (surface_) {
       std::shared_ptr<const WalkingSurface> s = surface_;
-      function_ = makeBlockSum<6>("swing_height", in, blocks,
+      function_ = makeBlockSum<5>("swing_height", in, blocks,
                                   [h, s](int, const auto* z, const KnotContext&) {
                                     const auto d = surfaceHeight(*s, z) - h;
                                     return 0.5 * d * d * (z[3] * z[3] + z[4] * z[4]);
                                   });
     } else {
       function_ =
-          makeBlockSum<6>("swing_height", in, blocks, [h](int, const auto* z, const KnotContext&) {
-            const auto d = z[2] - h;
-            return 0.5 * d * d * (z[3] * z[3] + z[4] * z[4]);
+          makeBlockSum<3>("swing_height", in, blocks, [h](int, const auto* z, const KnotContext&) {
+            const auto d = z[0] - h;
+            return 0.5 * d * d * (z[1] * z[1] + z[2] * z[2]);
           });
     }
   }

@@ -109,11 +109,14 @@ FrameRotationKinematics::FrameRotationKinematics(std::shared_ptr<const robot::Mo
   }
 }
 
-void FrameRotationKinematics::buildPatterns(const std::vector<bool>& used,
+void FrameRotationKinematics::buildPatterns(std::vector<int> entries,
                                             const std::vector<std::vector<bool>>& coupled,
                                             Sparsity& jac, Sparsity& hes) {
   const int nq = model_->nq();
   const int m = numFrames();
+  entries_ = std::move(entries);
+  std::vector<bool> used(m, false);
+  for (int a : entries_) used[a / 9] = true;
   std::vector<bool> in_u(nq, false);
   for (int f = 0; f < m; ++f)
     if (used[f])
@@ -153,8 +156,8 @@ FrameRotationKinematics::Data::Data(const FrameRotationKinematics& k)
       hessian(Eigen::MatrixXd::Zero(k.model().nq(), k.model().nq())),
       lambda(Eigen::VectorXd::Zero(9)),
       jc(Eigen::MatrixXd::Zero(9 * k.numFrames(), static_cast<int>(k.columns().size()))),
-      hc(Eigen::MatrixXd::Zero(9 * k.numFrames(), 9 * k.numFrames())),
-      tmp(Eigen::MatrixXd::Zero(9 * k.numFrames(), static_cast<int>(k.columns().size()))),
+      hc(Eigen::MatrixXd::Zero(k.entries().size(), k.entries().size())),
+      tmp(Eigen::MatrixXd::Zero(k.entries().size(), static_cast<int>(k.columns().size()))),
       rotations(9 * k.numFrames(), 0.0) {}
 
 void FrameRotationKinematics::update(const double* z, Data& d) const {
@@ -182,20 +185,20 @@ void FrameRotationKinematics::computeJacobians(Data& d) const {
 
 void FrameRotationKinematics::accumulateHessian(Data& d, const double* g, double scale,
                                                 const Sparsity& hes, double* values) const {
-  const int n9 = 9 * numFrames();
+  const int ne = static_cast<int>(entries_.size());
   const int nu = static_cast<int>(columns_.size());
-  // tmp = hc jc, then (jc^T tmp)(u, v) on the pattern.
-  for (int a = 0; a < n9; ++a)
+  // tmp = hc jc_E, then (jc_E^T tmp)(u, v) on the pattern.
+  for (int l = 0; l < ne; ++l)
     for (int u = 0; u < nu; ++u) {
       double s = 0.0;
-      for (int b = 0; b < n9; ++b) s += d.hc(a, b) * d.jc(b, u);
-      d.tmp(a, u) = s;
+      for (int m = 0; m < ne; ++m) s += d.hc(l, m) * d.jc(entries_[m], u);
+      d.tmp(l, u) = s;
     }
   for (int k = 0; k < hes.nnz(); ++k) {
     const int u = column_slot_[hes.rows[k]], v = column_slot_[hes.cols[k]];
     if (u < 0 || v < 0) continue;
     double s = 0.0;
-    for (int a = 0; a < n9; ++a) s += d.jc(a, u) * d.tmp(a, v);
+    for (int l = 0; l < ne; ++l) s += d.jc(entries_[l], u) * d.tmp(l, v);
     values[k] += scale * s;
   }
   // Second-order kinematics: sum_f d2 vec(R_f) / dq2 weighted by scale * g_f.

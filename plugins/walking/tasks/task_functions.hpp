@@ -255,24 +255,26 @@ class FrameRotationKinematics {
     Eigen::MatrixXd hessian;                 // nq x nq
     Eigen::VectorXd lambda;                  // 9
     Eigen::MatrixXd jc;                      // 9M x |U|: jacobians on the used columns
-    Eigen::MatrixXd hc;                      // 9M x 9M: Hessian of c in R
-    Eigen::MatrixXd tmp;                     // 9M x |U|
+    Eigen::MatrixXd hc;                      // E x E: Hessian of c in the entries it reads
+    Eigen::MatrixXd tmp;                     // E x |U|
     std::vector<double> rotations;           // 9M, column-major per frame
   };
 
   const robot::Model& model() const { return *model_; }
   int numFrames() const { return static_cast<int>(frames_.size()); }
   const std::vector<int>& columns() const { return columns_; }  // U, sorted
+  // Entries E of the stacked rotations (9 per frame) that c reads, sorted.
+  const std::vector<int>& entries() const { return entries_; }
   // Kinematics at q = z (cached: recomputed only when z changes); fills rotations.
   void update(const double* z, Data& d) const;
   void computeJacobians(Data& d) const;  // fills jacobians and jc
-  // Pattern of c(R(q)) from the frames' structural columns, given which frames c
-  // depends on (`used`) and which frame pairs its Hessian in R couples. Restricts
-  // columns() to the used frames.
-  void buildPatterns(const std::vector<bool>& used, const std::vector<std::vector<bool>>& coupled,
+  // Pattern of c(R(q)) from the frames' structural columns, given the entries of R
+  // c reads and which frame pairs its Hessian in R couples. Sets entries() and
+  // columns() (the columns of the frames c reads).
+  void buildPatterns(std::vector<int> entries, const std::vector<std::vector<bool>>& coupled,
                      Sparsity& jac, Sparsity& hes);
-  // values[k] += scale * (J^T hc J)(i, j) + sum_f scale * d2 R_f / dq2 [g_f] (i, j) over
-  // the pattern `hes`; g (9M) is the gradient of c in R.
+  // values[k] += scale * (J_E^T hc J_E)(i, j) + sum_f scale * d2 R_f / dq2 [g_f] (i, j)
+  // over the pattern `hes`; g (9M, zero outside E) is the gradient of c in R.
   void accumulateHessian(Data& d, const double* g, double scale, const Sparsity& hes,
                          double* values) const;
 
@@ -281,6 +283,7 @@ class FrameRotationKinematics {
   std::vector<robot::FrameIndex> frames_;
   std::vector<std::vector<int>> frame_jac_cols_, frame_hes_cols_;
   std::vector<int> columns_;
+  std::vector<int> entries_;
   std::vector<int> column_slot_;  // q column -> position in columns_, or -1
 };
 
@@ -296,18 +299,19 @@ class FrameRotationCost final : public KnotFunction {
       : name_(std::move(name)), kin_(model, std::move(frames)), c_(std::move(c)) {
     if (kin_.numFrames() != M) throw Error("function '" + name_ + "': wrong number of frames");
     inputs_ = configurationInputs(*model);
-    // Which frame pairs c couples, from its structural Hessian at a sample point.
+    // Which entries of R c reads and which frame pairs it couples, from its structural
+    // Hessian at a sample point.
     ad::Pattern<kN> r[kN];
     for (int i = 0; i < kN; ++i) r[i] = ad::Pattern<kN>::variable(sample_rotations[i], i, kN);
     const ad::Pattern<kN> out = c_(static_cast<const ad::Pattern<kN>*>(r));
     std::vector<std::vector<bool>> coupled(M, std::vector<bool>(M, false));
-    std::vector<bool> used(M, false);
+    std::vector<int> entries;
     for (int a = 0; a < kN; ++a) {
-      if (out.dep[a]) used[a / 9] = true;
+      if (out.dep[a]) entries.push_back(a);
       for (int b = 0; b < kN; ++b)
         if (out.hess[a][b]) coupled[a / 9][b / 9] = true;
     }
-    kin_.buildPatterns(used, coupled, jac_, hes_);
+    kin_.buildPatterns(entries, coupled, jac_, hes_);
   }
 
   std::string name() const override { return name_; }
@@ -327,17 +331,14 @@ class FrameRotationCost final : public KnotFunction {
   }
   void jacobian(const double* z, const KnotContext&, FunctionData* data,
                 double* values) const override {
-    auto& d = static_cast<FrameRotationKinematics::Data&>(*data);
-    kin_.update(z, d);
-    kin_.computeJacobians(d);
-    ad::Jet1<kN> r[kN];
-    for (int i = 0; i < kN; ++i) r[i] = ad::Jet1<kN>::variable(d.rotations[i], i, kN);
-    const ad::Jet1<kN> c = c_(static_cast<const ad::Jet1<kN>*>(r));
+    auto& d = prepare(z, data);
+    const ad::Jet1<kN> c = costInRotations<ad::Jet1<kN>>(d);
     // d c / d q_U = g^T jc; the Jacobian pattern is U in order.
+    const std::vector<int>& e = kin_.entries();
     const int nu = static_cast<int>(kin_.columns().size());
     for (int u = 0; u < nu; ++u) {
       double s = 0.0;
-      for (int a = 0; a < kN; ++a) s += c.grad(a) * d.jc(a, u);
+      for (size_t l = 0; l < e.size(); ++l) s += c.grad(l) * d.jc(e[l], u);
       values[u] = s;
     }
   }
@@ -345,21 +346,35 @@ class FrameRotationCost final : public KnotFunction {
                double* values) const override {
     std::fill(values, values + hes_.nnz(), 0.0);
     if (weights[0] == 0.0) return;
-    auto& d = static_cast<FrameRotationKinematics::Data&>(*data);
-    kin_.update(z, d);
-    kin_.computeJacobians(d);
-    ad::Jet2<kN> r[kN];
-    for (int i = 0; i < kN; ++i) r[i] = ad::Jet2<kN>::variable(d.rotations[i], i, kN);
-    const ad::Jet2<kN> c = c_(static_cast<const ad::Jet2<kN>*>(r));
-    double g[kN];
-    for (int a = 0; a < kN; ++a) {
-      g[a] = c.grad(a);
-      for (int b = 0; b < kN; ++b) d.hc(a, b) = c.hess(a, b);
+    auto& d = prepare(z, data);
+    const ad::Jet2<kN> c = costInRotations<ad::Jet2<kN>>(d);
+    const std::vector<int>& e = kin_.entries();
+    double g[kN] = {};
+    for (size_t l = 0; l < e.size(); ++l) {
+      g[e[l]] = c.grad(l);
+      for (size_t m = 0; m < e.size(); ++m) d.hc(l, m) = c.hess(l, m);
     }
     kin_.accumulateHessian(d, g, weights[0], hes_, values);
   }
 
  private:
+  FrameRotationKinematics::Data& prepare(const double* z, FunctionData* data) const {
+    auto& d = static_cast<FrameRotationKinematics::Data&>(*data);
+    kin_.update(z, d);
+    kin_.computeJacobians(d);
+    return d;
+  }
+  // c with AD over the entries it reads only (the others enter as constants).
+  template <class J>
+  J costInRotations(const FrameRotationKinematics::Data& d) const {
+    const std::vector<int>& e = kin_.entries();
+    const int ne = static_cast<int>(e.size());
+    J r[kN];
+    for (int i = 0; i < kN; ++i) r[i] = J(d.rotations[i]);
+    for (int l = 0; l < ne; ++l) r[e[l]] = J::variable(d.rotations[e[l]], l, ne);
+    return c_(static_cast<const J*>(r));
+  }
+
   std::string name_;
   FrameRotationKinematics kin_;
   F c_;
