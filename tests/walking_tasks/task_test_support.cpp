@@ -351,7 +351,7 @@ double timeJacobianHessian(const std::string& label, const OcpProblem& p, const 
     const int calls = 400;
     const auto start = clock::now();
     for (int c = 0; c < calls; ++c) {
-      x[c % x.size()] = local[c % x.size()] + 1e-9 * (1 + c % 3);
+      x[c % x.size()] = local[c % x.size()] + 1e-9 * (c + 1);  // never a repeated point
       f.jacobian(x.data(), ctx, data.get(), jv.data());
       if (with_hessian) f.hessian(x.data(), ctx, data.get(), &w, hv.data());
     }

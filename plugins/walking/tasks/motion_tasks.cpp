@@ -1,5 +1,5 @@
-// Tasks on small blocks of variables with AD derivatives: swing_height (paper
-// Sec. III-F) and base_angular_velocity (reference settings).
+// Tasks on the motion of the contact points and of the base: swing_height (paper
+// Sec. III-F; AD per point) and base_angular_velocity (reference settings; by hand).
 #include <memory>
 
 #include "ocelot/error.hpp"
@@ -72,6 +72,87 @@ class SwingHeight final : public TaskComponent {
 
 // ---- base_angular_velocity ----------------------------------------------------------
 
+// c = 1/2 sum_a W_a omega_a^2 with omega = 2 G(rho) u over z = [rho (4), u (4)]. omega is
+// bilinear, so the derivatives are written by hand (AD over the 8 inputs costs about ten
+// times more): d omega / d u = 2 G(rho), d omega / d rho_i = 2 G(e_i) u, and the only
+// second derivatives are d2 omega_a / (d rho_i d u_j) = 2 G(e_i)_aj.
+class AngularVelocityCost final : public KnotFunction {
+ public:
+  explicit AngularVelocityCost(const Eigen::Vector3d& w) : w_{w[0], w[1], w[2]} {
+    for (int k = 0; k < 8; ++k) jac_.add(0, k);
+    hes_ = Sparsity::denseLowerTriangle(8);
+    for (int i = 0; i < 4; ++i) {
+      double e[4] = {0, 0, 0, 0};
+      e[i] = 1.0;
+      rateMatrix(e, basis_[i]);
+    }
+  }
+  std::string name() const override { return "base_angular_velocity"; }
+  std::vector<FunctionInput> inputs() const override {
+    return {{kBaseQuaternion, 4}, {kBaseQuaternionRate, 4}};
+  }
+  int outputSize() const override { return 1; }
+  const Sparsity& jacobianSparsity() const override { return jac_; }
+  const Sparsity& hessianSparsity() const override { return hes_; }
+
+  void evaluate(const double* z, const KnotContext&, FunctionData*, double* out) const override {
+    double omega[3];
+    bodyAngularVelocity(z, z + 4, omega);
+    out[0] = 0.5 * (w_[0] * omega[0] * omega[0] + w_[1] * omega[1] * omega[1] +
+                    w_[2] * omega[2] * omega[2]);
+  }
+  void jacobian(const double* z, const KnotContext&, FunctionData*, double* values) const override {
+    double omega[3], D[3][8];
+    derivatives(z, omega, D);
+    for (int k = 0; k < 8; ++k)
+      values[k] =
+          w_[0] * omega[0] * D[0][k] + w_[1] * omega[1] * D[1][k] + w_[2] * omega[2] * D[2][k];
+  }
+  void hessian(const double* z, const KnotContext&, FunctionData*, const double* weights,
+               double* values) const override {
+    double omega[3], D[3][8];
+    derivatives(z, omega, D);
+    for (int k = 0, n = 0; k < 8; ++k)
+      for (int l = 0; l <= k; ++l, ++n) {
+        double h = 0.0;
+        for (int a = 0; a < 3; ++a) {
+          double second = 0.0;  // d2 omega_a / dz_k dz_l: rows u (k >= 4), columns rho (l < 4)
+          if (k >= 4 && l < 4) second = 2.0 * basis_[l][a][k - 4];
+          h += w_[a] * (D[a][k] * D[a][l] + omega[a] * second);
+        }
+        values[n] = weights[0] * h;
+      }
+  }
+
+ private:
+  // G(rho) (3 x 4), the map of bodyAngularVelocity: omega = 2 G(rho) u.
+  static void rateMatrix(const double* rho, double (&G)[3][4]) {
+    for (int j = 0; j < 4; ++j) {
+      double u[4] = {0, 0, 0, 0};
+      u[j] = 1.0;
+      double col[3];
+      bodyAngularVelocity(rho, static_cast<const double*>(u), col);
+      for (int a = 0; a < 3; ++a) G[a][j] = 0.5 * col[a];
+    }
+  }
+  void derivatives(const double* z, double (&omega)[3], double (&D)[3][8]) const {
+    bodyAngularVelocity(z, z + 4, omega);
+    double G[3][4];
+    rateMatrix(z, G);
+    for (int a = 0; a < 3; ++a)
+      for (int i = 0; i < 4; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < 4; ++j) s += basis_[i][a][j] * z[4 + j];
+        D[a][i] = 2.0 * s;
+        D[a][4 + i] = 2.0 * G[a][i];
+      }
+  }
+
+  double w_[3];
+  double basis_[4][3][4];  // G(e_i)
+  Sparsity jac_, hes_;
+};
+
 // 1/2 sum_a W_a omega_B,a^2 with omega_B = 2 G(rho) u_rho (body coordinates), the map
 // the momentum-consistency constraint uses (paper eq. 10c).
 class BaseAngularVelocity final : public TaskComponent {
@@ -82,18 +163,9 @@ class BaseAngularVelocity final : public TaskComponent {
   }
 
   void bind(const VariableLayout& layout) override {
-    std::vector<FunctionInput> in = {input(layout, kBaseQuaternion, 4),
-                                     input(layout, kBaseQuaternionRate, 4)};
-    const Eigen::Vector3d w = weights_;
-    function_ =
-        makeBlockSum<8>("base_angular_velocity", in, {{0, 1, 2, 3, 4, 5, 6, 7}},
-                        [w](int, const auto* z, const KnotContext&) {
-                          using T = std::decay_t<decltype(z[0])>;
-                          T omega[3];
-                          bodyAngularVelocity(z, z + 4, omega);
-                          return 0.5 * (w[0] * omega[0] * omega[0] + w[1] * omega[1] * omega[1] +
-                                        w[2] * omega[2] * omega[2]);
-                        });
+    input(layout, kBaseQuaternion, 4);
+    input(layout, kBaseQuaternionRate, 4);
+    function_ = std::make_shared<AngularVelocityCost>(weights_);
   }
 
  private:
