@@ -7,7 +7,7 @@ add_library(ocelot_walking_tasks_test_support STATIC task_test_support.cpp)
 target_link_libraries(ocelot_walking_tasks_test_support
   PUBLIC ocelot_core ocelot_walking ocelot_robot GTest::gtest)
 target_include_directories(ocelot_walking_tasks_test_support
-  PUBLIC ${PROJECT_SOURCE_DIR}/plugins/walking/tasks)
+  PUBLIC ${PROJECT_SOURCE_DIR}/plugins/walking/tasks ${PROJECT_SOURCE_DIR}/tests/core)
 target_compile_definitions(ocelot_walking_tasks_test_support PUBLIC
   OCELOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   OCELOT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

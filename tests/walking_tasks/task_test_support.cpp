@@ -322,6 +322,14 @@ Evaluated evaluate(const OcpProblem& p, const KnotFunction& f, const std::vector
   return e;
 }
 
+void expectMinimum(const OcpProblem& p, const KnotFunction& f, const std::vector<double>& z,
+                   double t_rel, double value_tol, double gradient_tol) {
+  const Evaluated e = evaluate(p, f, z, t_rel);
+  EXPECT_NEAR(e.value, 0.0, value_tol) << f.name();
+  for (size_t i = 0; i < e.gradient.size(); ++i)
+    EXPECT_NEAR(e.gradient[i], 0.0, gradient_tol) << f.name() << " gradient entry " << i;
+}
+
 void expectDerivativesPass(const Setup& s, uint64_t seed, double sample_scale) {
   CheckOptions opt;
   opt.seed = seed;

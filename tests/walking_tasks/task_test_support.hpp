@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <functional>
 #include <initializer_list>
 #include <memory>
 #include <string>
@@ -18,6 +17,7 @@
 #include "ocelot/registry.hpp"
 #include "ocelot/walking/resources.hpp"
 #include "ocelot/walking/variables.hpp"
+#include "test_support.hpp"  // tests/core: expectErrorContaining
 
 namespace ocelot::walking::test {
 
@@ -72,6 +72,11 @@ std::vector<double> localInputs(const OcpProblem& p, const KnotFunction& f,
 Evaluated evaluate(const OcpProblem& p, const KnotFunction& f, const std::vector<double>& z,
                    double t_rel = 0.0);
 
+// Expects a minimum of `f` at z: value and every gradient entry within the tolerances
+// (add context with SCOPED_TRACE).
+void expectMinimum(const OcpProblem& p, const KnotFunction& f, const std::vector<double>& z,
+                   double t_rel = 0.0, double value_tol = 1e-14, double gradient_tol = 1e-12);
+
 // The derivative checker on every function of the problem, seed printed.
 void expectDerivativesPass(const Setup& s, uint64_t seed, double sample_scale = 0.05);
 
@@ -79,21 +84,6 @@ void expectDerivativesPass(const Setup& s, uint64_t seed, double sample_scale = 
 // with `label`.
 double timeJacobianHessian(const std::string& label, const OcpProblem& p, const KnotFunction& f,
                            const std::vector<double>& z);
-
-// Runs `f`, expects an exception of type E whose message contains every part.
-template <class E = std::exception>
-void expectErrorContaining(const std::function<void()>& f,
-                           std::initializer_list<std::string> parts) {
-  try {
-    f();
-  } catch (const E& e) {
-    const std::string msg = e.what();
-    for (const auto& p : parts)
-      EXPECT_NE(msg.find(p), std::string::npos) << "message lacks '" << p << "':\n" << msg;
-    return;
-  }
-  ADD_FAILURE() << "no exception thrown";
-}
 
 // Expects building problemYaml(model, costs, extra) to fail with a ConfigError whose
 // message contains every part.

@@ -74,9 +74,7 @@ TEST(ContactCentroid, MinimumAtTheReferenceAndRuntimeParameter) {
   // Move the target onto the feet: minimum (value and gradient zero).
   c.setRuntimeParameter("reference", {0.0, 0.0, 0.0});
   EXPECT_EQ(c.runtimeParameter("reference"), (std::vector<double>{0.0, 0.0, 0.0}));
-  const Evaluated e = evaluate(*s.problem, *t.function, k.z, 1.0);
-  EXPECT_NEAR(e.value, 0.0, 1e-15);
-  for (double g : e.gradient) EXPECT_NEAR(g, 0.0, 1e-12);
+  expectMinimum(*s.problem, *t.function, k.z, 1.0, 1e-15, 1e-12);
   // Shift every point by (0.2, -0.1, 0): the new target there is a minimum again.
   for (int i = 0; i < 8; ++i) {
     double* p = k.var(pointName(i, "p"));
@@ -158,9 +156,8 @@ TEST(ComVelocity, ValueMinimumAndRuntimeParameter) {
   EXPECT_NEAR(evaluate(*s.problem, *t.function, k.z).value, expected, 1e-12);
   // Minimum at h_lin = m v*.
   k.set(kMomentum, {0.05 * m, 0.0, 0.0, 4.0, 5.0, 6.0});
-  Evaluated e = evaluate(*s.problem, *t.function, k.z);
-  EXPECT_NEAR(e.value, 0.0, 1e-14);
-  for (double g : e.gradient) EXPECT_NEAR(g, 0.0, 1e-12);
+  expectMinimum(*s.problem, *t.function, k.z, 0.0, 1e-14, 1e-12);
+  const Evaluated e = evaluate(*s.problem, *t.function, k.z);
   EXPECT_NEAR(e.hessian(0, 0), 10.0, 1e-14);
   EXPECT_NEAR(e.hessian(1, 1), 0.1, 1e-14);
   EXPECT_NEAR(e.hessian(3, 3), 0.0, 1e-14);
@@ -201,9 +198,7 @@ TEST(ForceRegularization, ValueMinimumAndDerivatives) {
   EXPECT_DOUBLE_EQ(t.weight.weight, 1.0);
   Knot k = standingKnot(s);
   // Standing: equal forces on every point -> minimum.
-  Evaluated e = evaluate(*s.problem, *t.function, k.z);
-  EXPECT_NEAR(e.value, 0.0, 1e-12);
-  for (double g : e.gradient) EXPECT_NEAR(g, 0.0, 1e-10);
+  expectMinimum(*s.problem, *t.function, k.z, 0.0, 1e-12, 1e-10);
   // Equal within each foot but different across feet: still zero (per-foot mean).
   for (int i = 0; i < 4; ++i) k.set(pointName(i, "f"), {1.0, 2.0, 50.0});
   for (int i = 4; i < 8; ++i) k.set(pointName(i, "f"), {-1.0, 0.0, 100.0});
@@ -231,8 +226,7 @@ TEST(JointRegularization, GroupGainsAndHandValues) {
   EXPECT_DOUBLE_EQ(t.weight.weight, 1.0);
   const robot::Model& m = *lynxRobot()->model;
   Knot k = standingKnot(s);
-  Evaluated e = evaluate(*s.problem, *t.function, k.z);
-  EXPECT_NEAR(e.value, 0.0, 1e-15);  // standing posture, at rest
+  EXPECT_NEAR(evaluate(*s.problem, *t.function, k.z).value, 0.0, 1e-15);  // standing, at rest
   // s - s* = 0.2 on one joint, at rest: 1/2 (K 0.2)^2 with K of its group.
   const std::pair<const char*, double> cases[] = {
       {"torso_pitch", 0.1}, {"torso_yaw", 0.1}, {"l_shoulder_roll", 10.0}, {"r_elbow", 10.0},
@@ -244,9 +238,8 @@ TEST(JointRegularization, GroupGainsAndHandValues) {
         << joint;
     // The paper's minimum: s' = -K (s - s*), exponential convergence to s*.
     p.var(kJointVelocities)[m.jointIndex(joint)] = -K * 0.2;
-    e = evaluate(*s.problem, *t.function, p.z);
-    EXPECT_NEAR(e.value, 0.0, 1e-14) << joint;
-    for (double g : e.gradient) EXPECT_NEAR(g, 0.0, 1e-12);
+    SCOPED_TRACE(joint);
+    expectMinimum(*s.problem, *t.function, p.z, 0.0, 1e-14, 1e-12);
   }
 }
 

@@ -33,9 +33,7 @@ TEST(SwingHeight, ValueAndBothMinima) {
   Knot h = standingKnot(s);
   h.set(pointPosition("right", 2), {0.1, -0.1, 0.02});
   h.set(pointVelocityControl("right", 2), {0.3, 0.4, 1.0});
-  e = evaluate(*s.problem, *t.function, h.z);
-  EXPECT_NEAR(e.value, 0.0, 1e-15);
-  for (double g : e.gradient) EXPECT_NEAR(g, 0.0, 1e-14);
+  expectMinimum(*s.problem, *t.function, h.z, 0.0, 1e-15, 1e-14);
   ocelot::Setup o = build(problemYaml("lynx", "  - {plugin: swing_height, height: 0.05}\n"));
   h.z = standingKnot(o).z;
   h.problem = o.problem.get();

@@ -72,9 +72,7 @@ TEST(FrameOrientation, ValueIsOneMinusCosHalfAngleOfTheError) {
   EXPECT_DOUBLE_EQ(t.weight.weight, 900.0);
   Knot k = standingKnot(s);
   // Minimum at the standing orientation (the default R*).
-  Evaluated e = evaluate(*s.problem, *t.function, k.z);
-  EXPECT_NEAR(e.value, 0.0, 1e-14);
-  for (double g : e.gradient) EXPECT_NEAR(g, 0.0, 1e-12);
+  expectMinimum(*s.problem, *t.function, k.z, 0.0, 1e-14, 1e-12);
   // The whole robot yawed by theta: R*^T R is a rotation by theta.
   for (double theta : {0.1, -0.7, 2.0, 3.0}) {
     setYaw(k, theta);
@@ -139,9 +137,7 @@ TEST(FootYaw, ValueMinimumAndRuntimeParameter) {
   const CostTerm& t = costOf(s, "foot_yaw");
   EXPECT_DOUBLE_EQ(t.weight.weight, 10000.0);
   Knot k = standingKnot(s);
-  Evaluated e = evaluate(*s.problem, *t.function, k.z);
-  EXPECT_NEAR(e.value, 0.0, 1e-14);
-  for (double g : e.gradient) EXPECT_NEAR(g, 0.0, 1e-12);
+  expectMinimum(*s.problem, *t.function, k.z, 0.0, 1e-14, 1e-12);
   // Both soles yawed by theta: 2 x 1/2 sin^2 theta.
   for (double theta : {0.2, -0.5, 1.2}) {
     setYaw(k, theta);
