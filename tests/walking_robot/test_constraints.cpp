@@ -491,3 +491,39 @@ TEST(RobotConstraintsBenchmark, PerKnotJacobianAndHessianOnIcub) {
 
 }  // namespace
 }  // namespace walking_test
+
+namespace walking_test {
+namespace {
+
+// End to end: lynx standing with every robot constraint, costs on the velocities; the
+// optimum is to stand still. DISABLED until multiple_shooting writes its constraint Jacobian
+// values in the order of its pattern (it writes all defects first, then the path constraints,
+// while the pattern interleaves them knot by knot; only constraints at the final knot or with
+// identical values, like variable_range, line up). Run it with --gtest_also_run_disabled_tests.
+TEST(RobotConstraintsEndToEnd, DISABLED_LynxStandsStillWithIpopt) {
+  std::string text = problemConfig(lynxRobotConfig(),
+                                   std::string(kAllConstraints) +
+                                       "\ncosts:\n"
+                                       "  - {plugin: quadratic, variable: joints_velocity}\n"
+                                       "  - {plugin: quadratic, name: qdot, variable: base_qdot}\n"
+                                       "  - {plugin: quadratic, name: v, variable: base_v}",
+                                   allStandIns());
+  const std::string solver = "solver: {plugin: ipopt}";
+  text.replace(text.find(solver), solver.size(),
+               "solver: {plugin: ipopt, options: {max_iter: 200}}");
+  Problem s = build(text);
+  auto nlp = s.transcription->transcribe(s.problem);
+  SolveResult r = s.solver->solve(*nlp, nullptr);
+  ASSERT_TRUE(solveSucceeded(r.status)) << solveStatusName(r.status) << ": " << r.message;
+  std::vector<double> z(s.problem->layout.knotSize());
+  auto robot = robotOf(s);
+  for (int k = 0; k < nlp->numKnots(); ++k) {
+    nlp->knotVector(r.solution.x.data(), k, z.data());
+    EXPECT_LT((get(s, z, kBasePosition) - robot->initial_q.head<3>()).norm(), 1e-6) << k;
+    EXPECT_LT(get(s, z, kJointVelocities).norm(), 1e-6) << k;
+  }
+  EXPECT_LT(nlp->maxViolation(r.solution.x.data()).value, 1e-6);
+}
+
+}  // namespace
+}  // namespace walking_test
