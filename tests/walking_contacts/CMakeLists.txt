@@ -3,6 +3,9 @@ find_package(Threads REQUIRED)
 # Plugins the test problems load (and the project's robot plugin when it is built).
 set(walking_contacts_test_plugins ocelot_walking_contacts ocelot_basic ocelot_trapezoidal
   ocelot_multiple_shooting ocelot_ipopt)
+if(TARGET ocelot_walking_robot)
+  list(APPEND walking_contacts_test_plugins ocelot_walking_robot)
+endif()
 add_library(walking_contacts_test_support STATIC support.cpp)
 target_link_libraries(walking_contacts_test_support PUBLIC ocelot_core ocelot_walking ocelot_robot
   GTest::gtest)

@@ -60,6 +60,13 @@ std::vector<double> evaluate(const KnotFunction& f, const std::vector<double>& z
 // The transcription's Jacobian agrees with central differences of its constraints
 // at its initial guess (a guard for the solve tests; see README.md, known issues).
 bool transcriptionJacobianConsistent(SparseNlp& nlp, std::string& first_mismatch);
+#define OCELOT_SKIP_UNLESS_JACOBIAN_CONSISTENT(nlp)                                              \
+  do {                                                                                           \
+    std::string mismatch_;                                                                       \
+    if (!::ocelot::test::transcriptionJacobianConsistent(nlp, mismatch_))                        \
+      GTEST_SKIP() << "the transcription's constraint Jacobian disagrees with its constraints (" \
+                   << mismatch_ << "): cannot solve; see plugins/walking/contacts/README.md";    \
+  } while (0)
 
 // Derivative check of one function at zlocal, seed printed.
 CheckReport check(const BoundFunction& b, const std::vector<double>& zlocal, uint64_t seed,

@@ -2,6 +2,7 @@
 // sech force-rate bounds, the friction formulation vs the true cone (also at an
 // Ipopt solution), derivative checks on every surface, and bad inputs.
 #include <Eigen/Dense>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -259,10 +260,7 @@ TEST(ContactPoints, TrueConeHoldsAtASolution) {
       "cone.yaml", OCELOT_SOURCE_DIR);
   ocelot::Setup s = buildSetup(c, registry());
   auto nlp = s.transcription->transcribe(s.problem);
-  std::string mismatch;
-  if (!transcriptionJacobianConsistent(*nlp, mismatch))
-    GTEST_SKIP() << "the transcription's constraint Jacobian disagrees with its constraints ("
-                 << mismatch << "): cannot solve; see README.md, known issues";
+  OCELOT_SKIP_UNLESS_JACOBIAN_CONSISTENT(*nlp);
   const SolveResult r = s.solver->solve(*nlp, nullptr);
   ASSERT_TRUE(solveSucceeded(r.status)) << r.message;
   const OcpProblem& P = *s.problem;
@@ -406,6 +404,54 @@ TEST(ContactPoints, BadInputsAreConfigErrorsNamingTheKey) {
         buildSetup(c, registry());
       },
       {"robot", "contact_points"});
+}
+
+// Time of one knot's contact functions (8 points: 8 dynamics terms and 8 constraint
+// blocks), evaluated like the transcription does: values, Jacobian, Hessian.
+TEST(ContactPoints, PerKnotTiming) {
+  for (const std::string& resources :
+       {std::string(""), std::string("resources: [{plugin: smooth_step, name: surface, height: "
+                                     "0.04, position: 0.3}]\n")}) {
+    ocelot::Setup s = buildProblem(resources + "dynamics: [{plugin: contact_points}]\n");
+    const OcpProblem& P = *s.problem;
+    struct Item {
+      KnotFunctionPtr f;
+      std::unique_ptr<FunctionData> data;
+      std::vector<double> z, out, w, jac, hes;
+    };
+    std::vector<Item> items;
+    auto add = [&](const KnotFunctionPtr& f) {
+      Item it;
+      it.f = f;
+      it.data = f->createData();
+      it.z = gather(BoundFunction::bind(f, P.layout, "t"), P.initial_guess[1]);
+      it.out.resize(f->outputSize());
+      it.w.assign(f->outputSize(), 0.5);
+      it.jac.resize(f->jacobianSparsity().nnz());
+      it.hes.resize(f->hessianSparsity().nnz());
+      items.push_back(std::move(it));
+    };
+    for (const auto& t : P.dynamics_terms) add(t.term.function);
+    for (const auto& t : P.constraints) add(t.term.function);
+    using Clock = std::chrono::steady_clock;
+    const int reps = 2000;
+    auto time = [&](int what) {
+      const auto t0 = Clock::now();
+      for (int r = 0; r < reps; ++r)
+        for (Item& it : items) {
+          if (what == 0) it.f->evaluate(it.z.data(), KnotContext(), it.data.get(), it.out.data());
+          if (what == 1) it.f->jacobian(it.z.data(), KnotContext(), it.data.get(), it.jac.data());
+          if (what == 2)
+            it.f->hessian(it.z.data(), KnotContext(), it.data.get(), it.w.data(), it.hes.data());
+        }
+      return std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps;
+    };
+    const double te = time(0), tj = time(1), th = time(2);
+    std::cout << "contact_points per knot (" << items.size() << " functions, "
+              << (resources.empty() ? "flat ground" : "smooth step") << "): evaluate " << te
+              << " us, jacobian " << tj << " us, hessian " << th << " us\n";
+    EXPECT_LT(te + tj + th, 5000.0);  // generous bound; tens of microseconds expected
+  }
 }
 
 TEST(ContactPoints, RunsOnICub) {

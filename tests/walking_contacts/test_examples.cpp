@@ -70,10 +70,7 @@ TEST(Registration, TheCentroidalExampleSolves) {
   Config config = parseConfig(exampleOf(cls), "example", OCELOT_SOURCE_DIR);
   ocelot::Setup setup = buildSetup(config, registry());
   auto nlp = setup.transcription->transcribe(setup.problem);
-  std::string mismatch;
-  if (!transcriptionJacobianConsistent(*nlp, mismatch))
-    GTEST_SKIP() << "the transcription's constraint Jacobian disagrees with its constraints ("
-                 << mismatch << "): cannot solve; see README.md, known issues";
+  OCELOT_SKIP_UNLESS_JACOBIAN_CONSISTENT(*nlp);
   const SolveResult r = setup.solver->solve(*nlp, nullptr);
   EXPECT_TRUE(solveSucceeded(r.status)) << solveStatusName(r.status) << ": " << r.message;
   std::cout << "example solved in " << r.iterations << " iterations, " << r.solve_time_s << " s\n";

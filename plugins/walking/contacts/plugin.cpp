@@ -13,20 +13,15 @@ namespace {
 using namespace ocelot;
 using namespace ocelot::walking::contacts;
 
-// The bundled lynx humanoid in its walking posture (robots/lynx/README.md), four
-// corners per sole.
+// The bundled lynx humanoid with bent legs (robots/lynx/README.md); only the leg
+// pitch joints are controlled, which is all the contact plugins need.
 const char* kLynx = R"(robot:
   plugin: urdf_robot
   urdf: $DATA/robots/lynx/model.urdf
-  joints: [torso_pitch, torso_roll, torso_yaw,
-           l_shoulder_pitch, l_shoulder_roll, l_shoulder_yaw, l_elbow,
-           r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw, r_elbow,
-           l_hip_pitch, l_hip_roll, l_hip_yaw, l_knee, l_ankle_pitch, l_ankle_roll,
-           r_hip_pitch, r_hip_roll, r_hip_yaw, r_knee, r_ankle_pitch, r_ankle_roll]
+  joints: [l_hip_pitch, l_knee, l_ankle_pitch, r_hip_pitch, r_knee, r_ankle_pitch]
   angle_unit: rad
-  initial_posture: {torso_pitch: 0.1, l_shoulder_roll: 0.2, r_shoulder_roll: 0.2,
-                    l_elbow: 0.5, r_elbow: 0.5, l_hip_pitch: 0.3, r_hip_pitch: 0.3,
-                    l_knee: -0.6, r_knee: -0.6, l_ankle_pitch: 0.3, r_ankle_pitch: 0.3}
+  initial_posture: {l_hip_pitch: 0.3, l_knee: -0.6, l_ankle_pitch: 0.3,
+                    r_hip_pitch: 0.3, r_knee: -0.6, r_ankle_pitch: 0.3}
   feet:
     left: {frame: l_sole, rectangle: {x: [0.08, -0.08], y: [0.04, -0.04], z: 0}}
     right: {frame: r_sole, rectangle: {x: [0.08, -0.08], y: [0.04, -0.04], z: 0}}
@@ -156,8 +151,7 @@ OCELOT_PLUGIN(registrar) {
                        "w, length scale of the riser: it rises over about x0 +- 2 w [m]")
           .positive()
           .withDefault("base_height", ParamType::Double, "0",
-                       "height of the ground before the "
-                       "step (x << x0) [m]")
+                       "height of the ground before the step (x << x0) [m]")
           .range(-100, 100),
       [](const BuildContext&, const Params& p) -> std::shared_ptr<Resource> {
         return std::make_shared<SmoothStepSurface>(p.getDouble("base_height"),
