@@ -10,3 +10,10 @@ if(benchmark_FOUND AND TARGET ocelot_robot)
   target_compile_definitions(bench_robot_kinematics PRIVATE
     OCELOT_SOURCE_DIR="${OCELOT_BENCH_SOURCE_ROOT}")
 endif()
+
+# --- NLP evaluation and Ipopt iteration cost at walking size ------------------------------
+if(TARGET ocelot_core)
+  add_executable(bench_nlp_walking_size nlp_walking_size.cpp)
+  target_link_libraries(bench_nlp_walking_size PRIVATE ocelot_core)
+  add_dependencies(bench_nlp_walking_size ocelot_examples ocelot_trapezoidal ocelot_multiple_shooting ocelot_ipopt)
+endif()

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ocelot/bound_function.hpp"
+#include "ocelot/error.hpp"
 
 namespace ocelot {
 
@@ -289,6 +290,53 @@ CheckReport checkProblem(const OcpProblem& problem, const CheckOptions& options)
             [](const CheckEntry& a, const CheckEntry& b) { return a.error > b.error; });
   if (total.failures.size() > 20) total.failures.resize(20);
   return total;
+}
+
+CheckReport checkNlp(SparseNlp& nlp, const std::vector<double>& x0, const CheckOptions& options) {
+  const NlpStructure& st = nlp.structure();
+  const int n = st.num_variables, m = st.num_constraints;
+  if (n > 1000)
+    throw Error("checkNlp compares dense finite differences; use a horizon with fewer knots (" +
+                std::to_string(n) + " variables, at most 1000)");
+  // The NLP as one vector function [f; g] of x, checked like any knot function,
+  // with the objective as output 0 and multipliers as the Hessian weights.
+  Sparsity jac, hes;
+  for (int i = 0; i < n; ++i) jac.add(0, i);  // gradient: dense row
+  for (size_t k = 0; k < st.jac_rows.size(); ++k) jac.add(st.jac_rows[k] + 1, st.jac_cols[k]);
+  for (size_t k = 0; k < st.hess_rows.size(); ++k) hes.add(st.hess_rows[k], st.hess_cols[k]);
+  std::vector<double> g(m), grad(n), jv(st.jac_rows.size());
+  bool ok = true;
+  Callbacks cb;
+  cb.n = n;
+  cb.m = m + 1;
+  cb.eval = [&](const double* x, double* out) {
+    ok = nlp.objective(x, out[0]) && nlp.constraints(x, out + 1) && ok;
+  };
+  cb.jac = [&](const double* x, double* v) {
+    ok = nlp.gradient(x, grad.data()) && nlp.jacobian(x, jv.data()) && ok;
+    std::copy(grad.begin(), grad.end(), v);
+    std::copy(jv.begin(), jv.end(), v + n);
+  };
+  cb.hes = [&](const double* x, const double* w, double* v) {
+    ok = nlp.hessian(x, w[0], w + 1, v) && ok;
+  };
+  cb.jp = &jac;
+  cb.hp = &hes;
+  cb.row_name = [&](int r) {
+    return r == 0 ? std::string("objective") : nlp.constraintName(r - 1);
+  };
+  cb.col_name = [&](int c) { return nlp.variableName(c); };
+  Collector col;
+  col.tolerance = options.tolerance;
+  std::mt19937_64 rng(options.seed);
+  checkOne(cb, "nlp", "assembled NLP", x0, options, rng, col);
+  col.finish();
+  if (!ok) {
+    col.report.passed = false;
+    col.report.worst.what = "evaluation";
+    col.report.worst.location = nlp.lastError();
+  }
+  return col.report;
 }
 
 }  // namespace ocelot

@@ -190,6 +190,96 @@ class GoddardRocket final : public ProblemComponent {
   KnotFunctionPtr function_;
 };
 
+// A synthetic system of walking size for benchmarks: states in chunks of 8,
+// each chunk coupled to the previous one (a banded Jacobian), one control
+// chunk per state chunk, and a nonlinear path constraint per chunk.
+class SyntheticBanded final : public ProblemComponent {
+ public:
+  explicit SyntheticBanded(const Params& p)
+      : chunks_(p.getInt("chunks")), rows_(p.getInt("constraint_rows")) {}
+  static std::string x(int c) { return "x" + std::to_string(c); }
+  static std::string u(int c) { return "u" + std::to_string(c); }
+  void declareVariables(VariableLayout& layout) override {
+    for (int c = 0; c < chunks_; ++c) {
+      VariableSpec xs{x(c),
+                      VariableKind::State,
+                      8,
+                      VariableShape::Generic,
+                      {},
+                      {},
+                      {},
+                      {},
+                      "synthetic_banded",
+                      "state chunk"};
+      xs.initial_guess.assign(8, 0.1 * (c + 1));
+      layout.declare(xs);
+      VariableSpec us{u(c),
+                      VariableKind::Control,
+                      8,
+                      VariableShape::Generic,
+                      {},
+                      std::vector<double>(8, -10),
+                      std::vector<double>(8, 10),
+                      {},
+                      "synthetic_banded",
+                      "control chunk"};
+      layout.declare(us);
+    }
+  }
+  void bind(const VariableLayout&) override {
+    dyn_.clear();
+    cons_.clear();
+    cost_.clear();
+    for (int c = 0; c < chunks_; ++c) {
+      const int prev = (c + chunks_ - 1) % chunks_;
+      dyn_.push_back({makeAutoDiffFunction(
+                          "chunk" + std::to_string(c), {{x(c), 8}, {x(prev), 8}, {u(c), 8}}, 8,
+                          [](const auto* z, const KnotContext&, auto* out) {
+                            for (int i = 0; i < 8; ++i)
+                              out[i] = -z[i] + 0.1 * ad::sin(z[(i + 1) % 8]) * z[8 + i] + z[16 + i];
+                          }),
+                      {x(c)}});
+      const int m = rows_;
+      ConstraintTerm t;
+      t.function = makeAutoDiffFunction("ball" + std::to_string(c), {{x(c), 8}, {u(c), 8}}, m,
+                                        [m](const auto* z, const KnotContext&, auto* out) {
+                                          for (int r = 0; r < m; ++r)
+                                            out[r] = ad::square(z[r]) +
+                                                     ad::square(z[8 + r]) * z[(r + 1) % 8];
+                                        });
+      t.lower.assign(m, -kInf);
+      t.upper.assign(m, 25.0);
+      cons_.push_back(t);
+      CostTerm k;
+      k.function = makeAutoDiffFunction("effort" + std::to_string(c), {{x(c), 8}, {u(c), 8}}, 1,
+                                        [](const auto* z, const KnotContext&, auto* out) {
+                                          out[0] = 0.0;
+                                          for (int i = 0; i < 8; ++i)
+                                            out[0] +=
+                                                ad::square(z[i] - 0.5) + 0.1 * ad::square(z[8 + i]);
+                                        });
+      cost_.push_back(k);
+    }
+  }
+  std::vector<DynamicsTerm> dynamics() const override { return dyn_; }
+  std::vector<ConstraintTerm> constraints() const override { return cons_; }
+  std::vector<CostTerm> costs() const override { return cost_; }
+
+ private:
+  int chunks_, rows_;
+  std::vector<DynamicsTerm> dyn_;
+  std::vector<ConstraintTerm> cons_;
+  std::vector<CostTerm> cost_;
+};
+
+const char* kSyntheticExample = R"(
+horizon: {intervals: 3, dt: 0.1}
+dynamics: [{plugin: synthetic_banded, chunks: 2, constraint_rows: 2}]
+integrator: {plugin: trapezoidal}
+transcription: {plugin: multiple_shooting}
+solver: {plugin: ipopt}
+)";
+
 const char* kDoubleIntegratorExample = R"(
 horizon: {intervals: 5, final_time: 1.0}
 dynamics: [{plugin: double_integrator}]
@@ -251,6 +341,17 @@ OCELOT_PLUGIN(registrar) {
           .positive(),
       [](const BuildContext&, const Params& p) { return std::make_shared<DoubleIntegrator>(p); },
       kDoubleIntegratorExample);
+  registrar.addComponent(
+      PluginKind::Dynamics, "synthetic_banded",
+      "Synthetic banded system of walking size for benchmarks (8-state chunks coupled in a ring)",
+      Schema()
+          .withDefault("chunks", ParamType::Int, "11",
+                       "number of 8-state chunks (11 gives 88 states)")
+          .range(1, 64)
+          .withDefault("constraint_rows", ParamType::Int, "4", "path-constraint rows per chunk")
+          .range(1, 8),
+      [](const BuildContext&, const Params& p) { return std::make_shared<SyntheticBanded>(p); },
+      kSyntheticExample);
   registrar.addComponent(
       PluginKind::Dynamics, "goddard_rocket",
       "Goddard rocket (COPS normalised data): states altitude, speed, mass; control thrust",

@@ -155,28 +155,29 @@ class MultipleShootingNlp final : public TranscribedNlp {
   }
 
   bool jacobian(const double* x, double* values) override {
-    double* v = values;
-    for (size_t r = 0; r < init_states_.size(); ++r) *v++ = 1.0;
+    // Values go to the offsets recorded when the pattern was laid out knot by knot.
+    for (size_t r = 0; r < init_states_.size(); ++r) values[r] = 1.0;
     const double inv_n = 1.0 / N_;
     for (int k = 0; k < N_; ++k) {
       gatherInterval(x, k);
       problem_->integrator->defectJacobian(w_.data(), ictx(k), *interval_data_[k],
                                            defect_jac_.data());
+      double* v = values + defect_jac_offset_[k];
       for (size_t e = 0; e < defect_jac_keep_.size(); ++e) {
         const double val = defect_jac_[defect_jac_keep_[e]];
-        *v++ = defect_jac_is_h_[e] ? val * inv_n : val;
+        v[e] = defect_jac_is_h_[e] ? val * inv_n : val;
       }
     }
     for (auto& c : cons_) {
       const int nnz = c.bound.function->jacobianSparsity().nnz();
       for (size_t j = 0; j < c.knots.size(); ++j) {
         auto& d = c.data[j];
+        double* v = values + c.jac_offset[j];
         gatherKnot(x, c.knots[j], c.bound, d.z.data());
         c.bound.function->jacobian(d.z.data(), ctx(c.knots[j]), d.data.get(), v);
         for (int e = 0; e < nnz; ++e)
           if (!std::isfinite(v[e]))
             return fault("constraint Jacobian", c.owner, c.bound, c.knots[j], 0);
-        v += nnz;
       }
     }
     return true;
@@ -384,7 +385,8 @@ class MultipleShootingNlp final : public TranscribedNlp {
     BoundFunction bound;
     int m = 0;
     std::vector<int> knots;
-    std::vector<int> rows;  // first row per selected knot
+    std::vector<int> rows;        // first row per selected knot
+    std::vector<int> jac_offset;  // first Jacobian value per selected knot
     std::vector<BoundFunctionData> data;
     std::vector<std::vector<int>> hes_map;
   };
@@ -527,11 +529,13 @@ class MultipleShootingNlp final : public TranscribedNlp {
     }
     slot_rows_.assign(slot, std::vector<int>(K_, -1));
     defect_row_.assign(N_, 0);
+    defect_jac_offset_.assign(N_, 0);
     interval_data_.clear();
     for (int k = 0; k < K_; ++k) {
       if (k > 0) {
         const int iv = k - 1;
         defect_row_[iv] = static_cast<int>(row_info_.size());
+        defect_jac_offset_[iv] = static_cast<int>(jr.size());
         for (int e : defect_jac_keep_) {
           jr.push_back(defect_row_[iv] + DJ.rows[e]);
           jc.push_back(wToNlp(iv, DJ.cols[e]));
@@ -553,6 +557,7 @@ class MultipleShootingNlp final : public TranscribedNlp {
         if (!term.knots.contains(k, K_)) continue;
         b.knots.push_back(k);
         b.rows.push_back(static_cast<int>(row_info_.size()));
+        b.jac_offset.push_back(static_cast<int>(jr.size()));
         const Sparsity& J = b.bound.function->jacobianSparsity();
         for (int e = 0; e < J.nnz(); ++e) {
           jr.push_back(b.rows.back() + J.rows[e]);
@@ -647,6 +652,7 @@ class MultipleShootingNlp final : public TranscribedNlp {
   std::vector<RowInfo> row_info_;
   std::vector<std::vector<int>> slot_rows_;
   std::vector<int> defect_row_;
+  std::vector<int> defect_jac_offset_;
   std::vector<std::unique_ptr<IntegratorData>> interval_data_;
   std::vector<int> defect_jac_keep_;
   std::vector<char> defect_jac_is_h_;

@@ -88,3 +88,59 @@ TEST(DerivativeCheck, CatchesAWrongHessian) {
   EXPECT_EQ(r.worst.what, "hessian");
   EXPECT_NE(r.worst.location.find("q_1 x q_0"), std::string::npos) << r.worst.location;
 }
+
+#include "ocelot/config.hpp"
+
+namespace {
+ocelot::PluginRegistry& loadedRegistry() {
+  static ocelot::PluginRegistry* r = [] {
+    auto* reg = new ocelot::PluginRegistry;
+    reg->loadAll();
+    return reg;
+  }();
+  return *r;
+}
+}  // namespace
+
+// The assembled NLP (placement of every block in the Jacobian and Hessian),
+// with nonlinear path constraints at every knot and coupled dynamics.
+TEST(NlpCheck, AssembledJacobianAndHessianOfMultipleShooting) {
+  for (const char* integrator : {"trapezoidal", "rk4", "euler"}) {
+    const std::string text = std::string(R"(
+horizon: {intervals: 3, dt: 0.1}
+dynamics: [{plugin: synthetic_banded, chunks: 2, constraint_rows: 3}]
+integrator: {plugin: )") + integrator +
+                             R"(}
+transcription: {plugin: multiple_shooting}
+solver: {plugin: ipopt}
+)";
+    ocelot::Config c = ocelot::parseConfig(text, "nlp check", ".");
+    ocelot::Setup s = ocelot::buildSetup(c, loadedRegistry());
+    auto nlp = s.transcription->transcribe(s.problem);
+    std::vector<double> x(nlp->structure().num_variables);
+    nlp->initialGuess(x.data());
+    CheckOptions opt;
+    opt.seed = 11;
+    opt.points = 2;
+    opt.sample_scale = 0.1;
+    std::cout << integrator << ": seed " << opt.seed << "\n";
+    CheckReport r = checkNlp(*nlp, x, opt);
+    EXPECT_TRUE(r.passed) << integrator << ": " << r.summary();
+  }
+}
+
+TEST(NlpCheck, FreeFinalTimeColumns) {
+  ocelot::Config c = ocelot::loadConfig(std::string(OCELOT_SOURCE_DIR) + "/examples/goddard.yaml");
+  ocelot::applyOverride(c, "horizon.intervals=4");
+  ocelot::Setup s = ocelot::buildSetup(c, loadedRegistry());
+  auto nlp = s.transcription->transcribe(s.problem);
+  std::vector<double> x(nlp->structure().num_variables);
+  nlp->initialGuess(x.data());
+  CheckOptions opt;
+  opt.seed = 12;
+  opt.points = 2;
+  opt.sample_scale = 0.01;
+  std::cout << "seed " << opt.seed << "\n";
+  CheckReport r = checkNlp(*nlp, x, opt);
+  EXPECT_TRUE(r.passed) << r.summary();
+}

@@ -500,7 +500,7 @@ namespace {
 // values in the order of its pattern (it writes all defects first, then the path constraints,
 // while the pattern interleaves them knot by knot; only constraints at the final knot or with
 // identical values, like variable_range, line up). Run it with --gtest_also_run_disabled_tests.
-TEST(RobotConstraintsEndToEnd, DISABLED_LynxStandsStillWithIpopt) {
+TEST(RobotConstraintsEndToEnd, LynxStandsStillWithIpopt) {
   std::string text = problemConfig(lynxRobotConfig(),
                                    std::string(kAllConstraints) +
                                        "\ncosts:\n"

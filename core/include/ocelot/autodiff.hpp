@@ -632,10 +632,7 @@ class AutoDiffFunction final : public KnotFunction {
   }
   void hessian(const double* z, const KnotContext& ctx, FunctionData*, const double* w,
                double* values) const override {
-    if (n_ <= 16)
-      hessianImpl<16>(z, ctx, w, values);
-    else
-      hessianImpl<kMaxInputs>(z, ctx, w, values);
+    hessianDispatch(z, ctx, w, values);
   }
 
  private:
@@ -645,12 +642,48 @@ class AutoDiffFunction final : public KnotFunction {
   }
   template <int N>
   void jacobianImpl(const double* z, const KnotContext& ctx, double* values) const {
-    Jet1<N> zt[N];
-    for (int i = 0; i < n_; ++i) zt[i] = Jet1<N>::variable(z[i], i, n_);
-    thread_local std::vector<Jet1<N>> out;
+    thread_local std::vector<Jet1<N>> zt, out;
+    zt.resize(n_);
     out.resize(m_);
-    f_(static_cast<const Jet1<N>*>(zt), ctx, out.data());
+    for (int i = 0; i < n_; ++i) zt[i] = Jet1<N>::variable(z[i], i, n_);
+    f_(static_cast<const Jet1<N>*>(zt.data()), ctx, out.data());
     for (int k = 0; k < jac_.nnz(); ++k) values[k] = out[jac_.rows[k]].grad(jac_.cols[k]);
+  }
+  // One pass with every input active costs O(n^2) per operation. When each
+  // output's second derivatives involve only a few inputs, one pass per output
+  // with only those inputs active (the rest are constants) is much cheaper.
+  void hessianDispatch(const double* z, const KnotContext& ctx, const double* w,
+                       double* values) const {
+    if (!per_output_) {
+      if (n_ <= 16)
+        hessianImpl<16>(z, ctx, w, values);
+      else
+        hessianImpl<kMaxInputs>(z, ctx, w, values);
+      return;
+    }
+    std::fill(values, values + hes_.nnz(), 0.0);
+    for (int r = 0; r < m_; ++r) {
+      if (w[r] == 0.0 || active_[r].empty()) continue;
+      if (active_[r].size() <= 8)
+        outputHessian<8>(r, z, ctx, w[r], values);
+      else if (active_[r].size() <= 16)
+        outputHessian<16>(r, z, ctx, w[r], values);
+      else
+        outputHessian<kMaxInputs>(r, z, ctx, w[r], values);
+    }
+  }
+  template <int N>
+  void outputHessian(int r, const double* z, const KnotContext& ctx, double w,
+                     double* values) const {
+    thread_local std::vector<Jet2<N>> zt, out;
+    zt.resize(n_);
+    out.resize(m_);
+    for (int i = 0; i < n_; ++i) zt[i] = Jet2<N>(z[i]);
+    const auto& act = active_[r];
+    const int k = static_cast<int>(act.size());
+    for (int c = 0; c < k; ++c) zt[act[c]] = Jet2<N>::variable(z[act[c]], c, k);
+    f_(static_cast<const Jet2<N>*>(zt.data()), ctx, out.data());
+    for (const auto& e : entries_[r]) values[e.k] += w * out[r].hess(e.ci, e.cj);
   }
   template <int N>
   void hessianImpl(const double* z, const KnotContext& ctx, const double* w, double* values) const {
@@ -670,6 +703,7 @@ class AutoDiffFunction final : public KnotFunction {
     using P = Pattern<kMaxInputs>;
     std::vector<P> zt(n_), out(m_);
     std::vector<std::bitset<kMaxInputs>> jac(m_), hes(n_);
+    out_hess_.assign(m_, std::vector<std::bitset<kMaxInputs>>(n_));
     // Union over a few seeded points so that value-dependent branches are covered.
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> dist(0.1, 0.9);
@@ -679,7 +713,10 @@ class AutoDiffFunction final : public KnotFunction {
       f_(static_cast<const P*>(zt.data()), ctx, out.data());
       for (int r = 0; r < m_; ++r) {
         jac[r] |= out[r].dep;
-        for (int i = 0; i < n_; ++i) hes[i] |= out[r].hess[i];
+        for (int i = 0; i < n_; ++i) {
+          hes[i] |= out[r].hess[i];
+          out_hess_[r][i] |= out[r].hess[i];
+        }
       }
     }
     for (int r = 0; r < m_; ++r)
@@ -688,6 +725,26 @@ class AutoDiffFunction final : public KnotFunction {
     for (int i = 0; i < n_; ++i)
       for (int j = 0; j <= i; ++j)
         if (hes[i][j]) hes_.add(i, j);
+    // Inputs active in each output's second derivatives, and the cost model.
+    active_.assign(m_, {});
+    entries_.assign(m_, {});
+    long per_output_cost = 0;
+    for (int r = 0; r < m_; ++r) {
+      std::vector<int> local(n_, -1);
+      for (int i = 0; i < n_; ++i)
+        if (out_hess_[r][i].any()) {
+          local[i] = static_cast<int>(active_[r].size());
+          active_[r].push_back(i);
+        }
+      for (int k = 0; k < hes_.nnz(); ++k) {
+        const int a = hes_.rows[k], b = hes_.cols[k];
+        if (out_hess_[r][a][b]) entries_[r].push_back({k, local[a], local[b]});
+      }
+      const long a = static_cast<long>(active_[r].size());
+      per_output_cost += a * a;
+    }
+    per_output_ = m_ > 1 && 2 * per_output_cost < static_cast<long>(n_) * n_;
+    out_hess_.clear();
   }
 
   std::string name_;
@@ -697,6 +754,13 @@ class AutoDiffFunction final : public KnotFunction {
   F f_;
   std::vector<std::string> output_names_;
   Sparsity jac_, hes_;
+  struct Entry {
+    int k, ci, cj;  // pattern entry and its local indices among the active inputs
+  };
+  bool per_output_ = false;
+  std::vector<std::vector<int>> active_;
+  std::vector<std::vector<Entry>> entries_;
+  std::vector<std::vector<std::bitset<kMaxInputs>>> out_hess_;  // only during detection
 };
 
 }  // namespace ocelot::ad

@@ -8,6 +8,7 @@
 
 #include "ocelot/function.hpp"
 #include "ocelot/integrator.hpp"
+#include "ocelot/nlp.hpp"
 #include "ocelot/problem.hpp"
 
 namespace ocelot {
@@ -50,5 +51,10 @@ CheckReport checkIntegrator(const Integrator& integrator, const std::string& own
 
 // Every function of every component in the problem, and the integrator.
 CheckReport checkProblem(const OcpProblem& problem, const CheckOptions& options);
+
+// The assembled NLP: gradient, constraint Jacobian and Lagrangian Hessian
+// against finite differences of the NLP's own functions at `x` (plus seeded
+// perturbations), so that assembly errors (misplaced blocks) are caught too.
+CheckReport checkNlp(SparseNlp& nlp, const std::vector<double>& x, const CheckOptions& options);
 
 }  // namespace ocelot
