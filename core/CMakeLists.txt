@@ -25,7 +25,7 @@ target_compile_definitions(ocelot_core PRIVATE
   OCELOT_BUILD_PLUGIN_DIR="${OCELOT_BUILD_PLUGIN_DIR}"
   OCELOT_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${OCELOT_PLUGIN_SUBDIR}")
 
-add_executable(ocelot_cli cli/main.cpp cli/commands.cpp)
+add_executable(ocelot_cli cli/main.cpp cli/commands.cpp cli/plot.cpp)
 set_target_properties(ocelot_cli PROPERTIES OUTPUT_NAME ocelot)
 target_link_libraries(ocelot_cli PRIVATE ocelot_core)
 

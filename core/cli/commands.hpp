@@ -8,5 +8,6 @@ int cmdPlugins(const std::vector<std::string>& args);
 int cmdValidate(const std::vector<std::string>& args);
 int cmdRun(const std::vector<std::string>& args);
 int cmdCheck(const std::vector<std::string>& args);
+int cmdPlot(const std::vector<std::string>& args);  // plot.cpp
 
 }  // namespace ocelot::cli

@@ -20,6 +20,7 @@ const char* kUsage =
     "                                  DIR/summary.json and DIR/trajectory.csv\n"
     "  check CONFIG [--seed N]         compare every plugin's derivatives with finite\n"
     "                                  differences\n"
+    "  plot DIR                        write the paper's figures of a run into DIR/plots/\n"
     "\n"
     "Run 'ocelot <command> --help' for a command's options.\n"
     "Plugins are searched in the config's plugin_path, then $OCELOT_PLUGIN_PATH, then\n"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   if (cmd == "validate") return ocelot::cli::cmdValidate(args);
   if (cmd == "run") return ocelot::cli::cmdRun(args);
   if (cmd == "check") return ocelot::cli::cmdCheck(args);
+  if (cmd == "plot") return ocelot::cli::cmdPlot(args);
   std::cerr << "ocelot: unknown command '" << cmd << "'\n\n" << kUsage;
   return 2;
 }
