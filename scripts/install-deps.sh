@@ -8,6 +8,7 @@ packages=(
   liburdfdom-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
+  libopenblas0-serial
 )
 missing=()
 for p in "${packages[@]}"; do

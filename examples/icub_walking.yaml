@@ -1,0 +1,67 @@
+# Whole-body walking of iCub (Dafarra et al.), with the authors' settings from
+# ../shared/design/reference-settings.md. The URDF is not part of this
+# repository: robot.urdf points at it by path (relative to this file);
+# --set robot.urdf=PATH points at another copy.
+description: iCub walking, 2 s horizon, 0.1 s step
+horizon: {intervals: 20, dt: 0.1}
+
+robot:
+  plugin: urdf_robot
+  urdf: ../../shared/robots/iCubGazeboV2_5/model.urdf
+  base_link: root_link
+  joints: [torso_pitch, torso_roll, torso_yaw,
+           l_shoulder_pitch, l_shoulder_roll, l_shoulder_yaw, l_elbow,
+           r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw, r_elbow,
+           l_hip_pitch, l_hip_roll, l_hip_yaw, l_knee, l_ankle_pitch, l_ankle_roll,
+           r_hip_pitch, r_hip_roll, r_hip_yaw, r_knee, r_ankle_pitch, r_ankle_roll]
+  angle_unit: deg
+  initial_posture: {torso_pitch: 15, torso_roll: 0, torso_yaw: 0,
+                    l_shoulder_pitch: -7, l_shoulder_roll: 22, l_shoulder_yaw: 11, l_elbow: 30,
+                    r_shoulder_pitch: -7, r_shoulder_roll: 22, r_shoulder_yaw: 11, r_elbow: 30,
+                    l_hip_pitch: 5.082, l_hip_roll: 0.406, l_hip_yaw: -0.131, l_knee: -45.249,
+                    l_ankle_pitch: -26.454, l_ankle_roll: -0.351,
+                    r_hip_pitch: 5.082, r_hip_roll: 0.406, r_hip_yaw: -0.131, r_knee: -45.249,
+                    r_ankle_pitch: -26.454, r_ankle_roll: -0.351}
+  # With a level root link this posture pitches both soles by 13.7 degrees;
+  # tilt the base so that the soles are level (the root's axes are not assumed).
+  base_orientation: level_soles
+  feet:
+    left: {frame: l_sole, rectangle: {x: [0.1265, -0.0635], y: [0.041, -0.049], z: -0.01}}
+    right: {frame: r_sole, rectangle: {x: [0.1265, -0.0635], y: [0.041, -0.049], z: -0.01}}
+  guess_translation: [0.1, 0, 0]
+
+dynamics:
+  - {plugin: floating_base, position_limits: {l_shoulder_roll: [10, 160], r_shoulder_roll: [10, 160]}}
+  - {plugin: contact_points, friction: 0.3, k_h: 300, k_t: 10, K_f: 200,
+     M_f: [100, 100, 100], M_V: [2, 2, 5]}
+  - {plugin: centroidal_momentum}
+
+constraints:
+  - {plugin: com_consistency}
+  - {plugin: momentum_consistency}
+  - {plugin: contact_kinematics}
+  - {plugin: unit_quaternion}
+  - {plugin: feet_lateral_distance, min_distance: 0.10}
+  - {plugin: com_height_bound, fraction: 0.5}
+
+bounds:
+  momentum: {lower: [-.inf, -.inf, -.inf, -10, -10, -10], upper: [.inf, .inf, .inf, 10, 10, 10]}
+
+costs:
+  - {plugin: contact_centroid, name: centroid, reference_offset: [0.1, 0, 0], growth: [30, 30, 1]}
+  - {plugin: com_velocity, name: com_velocity, desired_velocity: [0.05, 0, 0], weights: [10, 0.1, 1]}
+  - {plugin: frame_orientation, name: torso_orientation, frame: neck_2}
+  - {plugin: force_regularization, name: force_regularization}
+  - {plugin: joint_regularization, name: joint_regularization}
+  - {plugin: swing_height, name: swing_height, height: 0.02}
+  - {plugin: foot_yaw, name: foot_yaw}
+  - {plugin: point_velocity_control, name: point_velocity_control, weights: [1, 1, 5]}
+  - {plugin: base_angular_velocity, name: base_angular_velocity}
+
+integrator: {plugin: trapezoidal}
+transcription: {plugin: multiple_shooting}
+solver:
+  plugin: ipopt
+  options: {tol: 1.0e-4, constr_viol_tol: 1.0e-4, dual_inf_tol: 1.0, compl_inf_tol: 1.0e-3,
+            acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
+            max_iter: 1000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive}

@@ -1,0 +1,64 @@
+# Whole-body walking of the bundled lynx humanoid (Dafarra et al.): contact
+# points with sech/tanh parametrization, centroidal momentum dynamics with full
+# kinematics, direct multiple shooting, implicit trapezoidal rule, Ipopt.
+# Nobody scripts the contacts: only the centroid reference and a desired CoM
+# velocity are given. Settings follow ../shared/design/reference-settings.md.
+description: lynx walking, 2 s horizon, 0.1 s step
+horizon: {intervals: 20, dt: 0.1}
+
+robot:
+  plugin: urdf_robot
+  urdf: model.urdf                # relative to this file; --set robot.urdf=PATH for another
+  base_link: root_link
+  joints: [torso_pitch, torso_roll, torso_yaw,
+           l_shoulder_pitch, l_shoulder_roll, l_shoulder_yaw, l_elbow,
+           r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw, r_elbow,
+           l_hip_pitch, l_hip_roll, l_hip_yaw, l_knee, l_ankle_pitch, l_ankle_roll,
+           r_hip_pitch, r_hip_roll, r_hip_yaw, r_knee, r_ankle_pitch, r_ankle_roll]
+  angle_unit: rad
+  initial_posture: {torso_pitch: 0.1, l_shoulder_roll: 0.2, r_shoulder_roll: 0.2,
+                    l_elbow: 0.5, r_elbow: 0.5,
+                    l_hip_pitch: 0.3, l_knee: -0.6, l_ankle_pitch: 0.3,
+                    r_hip_pitch: 0.3, r_knee: -0.6, r_ankle_pitch: 0.3}
+  feet:
+    left: {frame: l_sole, rectangle: {x: [0.08, -0.08], y: [0.04, -0.04], z: 0}}
+    right: {frame: r_sole, rectangle: {x: [0.08, -0.08], y: [0.04, -0.04], z: 0}}
+  guess_translation: [0.1, 0, 0]  # the paper's first guess: the robot translated to the target
+
+dynamics:
+  - {plugin: floating_base}
+  - {plugin: contact_points, friction: 0.3, k_h: 300, k_t: 10, K_f: 200,
+     M_f: [100, 100, 100], M_V: [2, 2, 5]}
+  - {plugin: centroidal_momentum}
+
+constraints:
+  - {plugin: com_consistency}
+  - {plugin: momentum_consistency}
+  - {plugin: contact_kinematics}
+  - {plugin: unit_quaternion}
+  - {plugin: feet_lateral_distance, min_distance: 0.10}
+  - {plugin: com_height_bound, fraction: 0.5}
+
+bounds:
+  momentum: {lower: [-.inf, -.inf, -.inf, -10, -10, -10], upper: [.inf, .inf, .inf, 10, 10, 10]}
+
+# Weights are reference-settings x 10 (our quadrature weights each knot by dt).
+costs:
+  - {plugin: contact_centroid, name: centroid, reference_offset: [0.1, 0, 0], growth: [30, 30, 1]}
+  - {plugin: com_velocity, name: com_velocity, desired_velocity: [0.05, 0, 0], weights: [10, 0.1, 1]}
+  - {plugin: frame_orientation, name: torso_orientation, frame: neck_2}
+  - {plugin: force_regularization, name: force_regularization}
+  - {plugin: joint_regularization, name: joint_regularization}
+  - {plugin: swing_height, name: swing_height, height: 0.02}
+  - {plugin: foot_yaw, name: foot_yaw}
+  - {plugin: point_velocity_control, name: point_velocity_control, weights: [1, 1, 5]}
+  - {plugin: base_angular_velocity, name: base_angular_velocity}
+
+integrator: {plugin: trapezoidal}
+transcription: {plugin: multiple_shooting}
+solver:
+  plugin: ipopt
+  # Converged = Ipopt success, or "solved to acceptable level" with these tolerances.
+  options: {tol: 1.0e-4, constr_viol_tol: 1.0e-4, dual_inf_tol: 1.0, compl_inf_tol: 1.0e-3,
+            acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
+            max_iter: 1000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive}

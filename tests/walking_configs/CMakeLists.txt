@@ -1,0 +1,4 @@
+add_executable(walking_config_tests test_walking_configs.cpp)
+target_link_libraries(walking_config_tests PRIVATE ocelot_core GTest::gtest_main)
+target_compile_definitions(walking_config_tests PRIVATE OCELOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(walking_config_tests DISCOVERY_TIMEOUT 60)

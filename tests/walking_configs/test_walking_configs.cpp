@@ -1,0 +1,86 @@
+// The shipped walking configs build, transcribe and pass the derivative
+// checker, plugin by plugin and as an assembled NLP.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "ocelot/config.hpp"
+#include "ocelot/derivative_check.hpp"
+
+using namespace ocelot;
+
+namespace {
+
+PluginRegistry& registry() {
+  static PluginRegistry* r = [] {
+    auto* reg = new PluginRegistry;
+    reg->loadAll();
+    return reg;
+  }();
+  return *r;
+}
+
+std::string icubUrdf() {
+  if (const char* p = std::getenv("OCELOT_ICUB_URDF")) return p;
+  return std::string(OCELOT_SOURCE_DIR) + "/../shared/robots/iCubGazeboV2_5/model.urdf";
+}
+
+ocelot::Setup load(const std::string& path, const std::vector<std::string>& sets) {
+  Config c = loadConfig(path);
+  for (const auto& s : sets) applyOverride(c, s);
+  return buildSetup(c, registry());
+}
+
+void checkConfig(const std::string& path, const std::vector<std::string>& sets) {
+  ocelot::Setup s = load(path, sets);
+  CheckOptions opt;
+  opt.seed = 2026;
+  opt.sample_scale = 0.01;
+  std::cout << path << ": derivative check, seed " << opt.seed << "\n";
+  CheckReport r = checkProblem(*s.problem, opt);
+  EXPECT_TRUE(r.passed) << r.summary();
+  EXPECT_GT(r.functions_checked, 20);
+  auto nlp = s.transcription->transcribe(s.problem);
+  std::vector<double> x(nlp->structure().num_variables);
+  nlp->initialGuess(x.data());
+  opt.points = 1;
+  opt.sample_scale = 0.001;
+  CheckReport n = checkNlp(*nlp, x, opt);
+  EXPECT_TRUE(n.passed) << n.summary();
+}
+
+}  // namespace
+
+TEST(WalkingConfigs, LynxHasThePapersSize) {
+  ocelot::Setup s = load(std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml", {});
+  EXPECT_EQ(s.problem->layout.numStates(), 87);
+  EXPECT_EQ(s.problem->layout.numControls(), 78);
+  EXPECT_EQ(s.problem->horizon.numKnots(), 21);
+  auto nlp = s.transcription->transcribe(s.problem);
+  EXPECT_EQ(nlp->structure().num_variables, 21 * 165);
+  EXPECT_TRUE(s.solver->capabilities().uses_exact_hessian);
+}
+
+TEST(WalkingConfigs, LynxPassesTheDerivativeChecks) {
+  checkConfig(std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml",
+              {"horizon.intervals=1"});
+}
+
+TEST(WalkingConfigs, IcubPassesTheDerivativeChecks) {
+  if (!std::filesystem::exists(icubUrdf()))
+    GTEST_SKIP() << "iCub model not found at " << icubUrdf();
+  checkConfig(std::string(OCELOT_SOURCE_DIR) + "/examples/icub_walking.yaml",
+              {"horizon.intervals=1", "robot.urdf=" + icubUrdf()});
+}
+
+TEST(WalkingConfigs, RobotUrdfCanBeOverridden) {
+  const std::string bogus = "/nonexistent/robot.urdf";
+  try {
+    load(std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml", {"robot.urdf=" + bogus});
+    FAIL() << "no error for a missing URDF";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(bogus), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("urdf"), std::string::npos) << e.what();
+  }
+}
