@@ -123,6 +123,7 @@ Table readTrajectory(const fs::path& path, const std::string& shown,
   };
   Bad short_rows, long_rows, non_numeric;
   std::string incomplete_last;
+  bool last_short = false;  // the last non-empty line has fewer columns than the header
   auto note = [](Bad& b, const std::string& where) {
     if (b.count++ == 0) b.first = where;
   };
@@ -137,6 +138,7 @@ Table readTrajectory(const fs::path& path, const std::string& shown,
     pos = end + 1;
     if (trim(line).empty()) continue;
     const auto fields = splitFields(line);
+    last_short = fields.size() < ncol;
     const std::string where = "line " + std::to_string(line_no) + ": " +
                               std::to_string(fields.size()) + " of " + std::to_string(ncol) +
                               " columns";
@@ -171,7 +173,9 @@ Table readTrajectory(const fs::path& path, const std::string& shown,
     problems.push_back("its last line is incomplete (" + incomplete_last + ")");
   auto describe = [&](const Bad& b, const std::string& what) {
     if (b.count == 0) return;
-    problems.push_back(plural(b.count, "row", "rows") + " " + what + " (first: " + b.first + ")");
+    problems.push_back(b.count == 1 ? "1 row " + what + " (" + b.first + ")"
+                                    : std::to_string(b.count) + " rows " + what +
+                                          " (the first at " + b.first + ")");
   };
   describe(short_rows, "with fewer columns than the header");
   describe(long_rows, "with more columns than the header");
@@ -184,9 +188,9 @@ Table readTrajectory(const fs::path& path, const std::string& shown,
                              : ": " + why));
   }
   if (!why.empty()) {
-    const std::string what =
-        !incomplete_last.empty() || short_rows.count > 0 ? "truncated" : "damaged";
-    warnings.push_back(shown + " is " + what + ": " + why + "; left out, plotting the " +
+    const bool truncated = !incomplete_last.empty() || last_short;
+    warnings.push_back(shown + (truncated ? " is truncated: " : " has damaged rows: ") + why +
+                       "; plotting what is there, the " +
                        plural(t.rows.size(), "complete row", "complete rows") +
                        " (t = " + num(t.rows.front()[0]) + " .. " + num(t.rows.back()[0]) + " s)");
   }
