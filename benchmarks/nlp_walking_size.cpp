@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
   ocelot::PluginRegistry registry;
   registry.loadAll();
   ocelot::Config config = ocelot::parseConfig(kConfig, "benchmark", ".");
+  // Further arguments are config overrides, e.g. solver.options.mumps_pivot_order=5.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]).find('=') != std::string::npos) ocelot::applyOverride(config, argv[i]);
   ocelot::Setup setup = ocelot::buildSetup(config, registry);
   auto nlp = setup.transcription->transcribe(setup.problem);
   const auto& s = nlp->structure();

@@ -113,13 +113,14 @@ class VariableCost final : public ProblemComponent {
     if (n > ad::kMaxInputs) p_.fail("variable", "variable too large for this cost");
     if (quadratic_) {
       weights_ = perComponent(p_, "weights", n, 1.0);
-      reference_ = perComponent(p_, "reference", n, 0.0);
-      auto w = weights_, r = reference_;
+      *reference_ = perComponent(p_, "reference", n, 0.0);
+      auto w = weights_;
+      auto r = reference_;  // shared, so that hooks can move it between solves
       function_ = makeAutoDiffFunction("quadratic", {{var, n}}, 1,
                                        [w, r](const auto* z, const KnotContext&, auto* out) {
                                          out[0] = 0.0;
                                          for (size_t i = 0; i < w.size(); ++i)
-                                           out[0] += 0.5 * w[i] * ad::square(z[i] - r[i]);
+                                           out[0] += 0.5 * w[i] * ad::square(z[i] - (*r)[i]);
                                        });
     } else {
       auto c = perComponent(p_, "coefficients", n, 1.0);
@@ -137,12 +138,29 @@ class VariableCost final : public ProblemComponent {
     t.type = p_.getString("type") == "mayer" ? CostTerm::Type::Mayer : CostTerm::Type::Lagrange;
     return {t};
   }
+  std::vector<std::string> runtimeParameterNames() const override {
+    return quadratic_ ? std::vector<std::string>{"reference"} : std::vector<std::string>{};
+  }
+  std::vector<double> runtimeParameter(const std::string& name) const override {
+    if (!quadratic_ || name != "reference") return ProblemComponent::runtimeParameter(name);
+    return *reference_;
+  }
+  void setRuntimeParameter(const std::string& name, const std::vector<double>& value) override {
+    if (!quadratic_ || name != "reference")
+      return ProblemComponent::setRuntimeParameter(name, value);
+    if (value.size() != reference_->size())
+      throw ConfigError("plugin '" + instance_ + "': reference needs " +
+                        std::to_string(reference_->size()) + " values, got " +
+                        std::to_string(value.size()));
+    *reference_ = value;
+  }
 
  private:
   std::string instance_;
   Params p_;
   bool quadratic_;
-  std::vector<double> weights_, reference_;
+  std::vector<double> weights_;
+  std::shared_ptr<std::vector<double>> reference_ = std::make_shared<std::vector<double>>();
   KnotFunctionPtr function_;
 };
 
@@ -198,7 +216,8 @@ OCELOT_PLUGIN(registrar) {
       Schema()
           .required("variable", ParamType::String, "name of the variable")
           .optional("weights", ParamType::DoubleList, "per-component weights (default 1)")
-          .optional("reference", ParamType::DoubleList, "reference values (default 0)")
+          .optional("reference", ParamType::DoubleList,
+                    "reference values (default 0); runtime parameter 'reference' for hooks")
           .withDefault("type", ParamType::String, "lagrange",
                        "lagrange (integrated over the horizon) or mayer (final knot)")
           .choices({"lagrange", "mayer"}),

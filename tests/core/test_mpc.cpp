@@ -165,3 +165,45 @@ TEST(Faults, FailedSolveNamesTheWorstConstraint) {
       << v.where;
   EXPECT_NE(v.where.find("knot"), std::string::npos) << v.where;
 }
+
+namespace {
+// Moves the tracking reference once the position is close to it: the way the
+// walking step state machine moves the centroid target.
+class StepReference final : public MpcHook {
+ public:
+  void onIteration(MpcContext& ctx, const MpcIterationRecord&) override {
+    std::vector<double> z(ctx.problem().layout.knotSize());
+    ctx.nlp().knotVector(ctx.solution().data(), 1, z.data());
+    const double position = z[ctx.problem().layout.get("position").offset];
+    const double target = ctx.parameter("tracking", "reference")[0];
+    if (std::abs(position - target) < 0.05) {
+      ctx.setParameter("tracking", "reference", {target + 1.0});
+      ++moves;
+      ctx.publish("moves", std::to_string(moves));
+    }
+  }
+  std::string progress() const override { return "moves " + std::to_string(moves); }
+  int moves = 0;
+};
+}  // namespace
+
+TEST(Mpc, HooksUpdateReferencesBetweenIterations) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml", {"mpc.duration=4.0"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  auto hook = std::make_shared<StepReference>();
+  double last_position = 0;
+  std::string published;
+  auto observer = [&](const std::vector<std::vector<double>>& knots, const std::vector<double>&,
+                      const MpcIterationRecord&, const MpcContext& ctx) {
+    last_position = knots[0][s.problem->layout.get("position").offset];
+    for (const auto& [k, v] : ctx.published())
+      if (k == "moves") published = v;
+  };
+  MpcResult r = runMpc(*nlp, *s.solver, s.mpc, {hook}, observer, nullptr);
+  EXPECT_EQ(r.iterations.size(), 80u);
+  EXPECT_GE(hook->moves, 1);
+  EXPECT_EQ(published, std::to_string(hook->moves));
+  EXPECT_GT(last_position, 1.2);  // it followed the moved reference beyond the first target
+  EXPECT_THROW(s.problem->component("tracking").setRuntimeParameter("reference", {1, 2}),
+               ConfigError);
+}
