@@ -21,7 +21,9 @@ PluginRegistry& registry() {
 struct Case {
   std::string integrator, solver;
 };
-void PrintTo(const Case& c, std::ostream* os) { *os << c.integrator << " x " << c.solver; }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.integrator << " x " << c.solver;
+}
 
 std::vector<Case> combinations() {
   std::vector<Case> out;
