@@ -221,6 +221,32 @@ std::vector<std::string> configPluginDirs(const Config& config) {
 Setup buildSetup(const Config& c, PluginRegistry& registry) {
   const YAML::Node& root = c.root;
   checkKeys(c, root, kTopLevelKeys, "the config");
+  // Validate every plugin entry of every section against its schema before
+  // anything is built (loading a URDF, say), so a typo anywhere fails first.
+  {
+    std::set<std::string> seen;
+    if (root["robot"])
+      resolveEntry(c, root["robot"], PluginKind::Robot, "robot", registry, {}, seen, "robot");
+    for (const auto& n : seq(c, root, "resources"))
+      resolveEntry(c, n, PluginKind::Resource, "resources", registry, {}, seen);
+    for (const auto& n : seq(c, root, "dynamics"))
+      resolveEntry(c, n, PluginKind::Dynamics, "dynamics", registry, {}, seen);
+    for (const auto& n : seq(c, root, "constraints"))
+      resolveEntry(c, n, PluginKind::Constraint, "constraints", registry, {"knots"}, seen);
+    for (const auto& n : seq(c, root, "costs"))
+      resolveEntry(c, n, PluginKind::Cost, "costs", registry,
+                   {"weight", "weight_growth", "weight_power"}, seen);
+    const std::pair<const char*, PluginKind> slots[] = {
+        {"integrator", PluginKind::Integrator},
+        {"transcription", PluginKind::Transcription},
+        {"solver", PluginKind::Solver}};
+    for (const auto& [key, kind] : slots) {
+      if (!root[key]) fail(c, root, std::string("missing section '") + key + "'");
+      resolveEntry(c, root[key], kind, key, registry, {}, seen, key);
+    }
+    for (const auto& n : seq(c, root, "hooks"))
+      resolveEntry(c, n, PluginKind::Hook, "hooks", registry, {}, seen);
+  }
   Setup s;
   auto problem = std::make_shared<OcpProblem>();
   std::set<std::string> names;

@@ -153,3 +153,15 @@ TEST(Config, StateWithoutDynamics) {
   const std::string t = std::string(kBase) + "variables:\n  - {name: battery, kind: state}\n";
   expectErrorContaining<ConfigError>([&] { build(t); }, {"state 'battery'", "has no dynamics"});
 }
+
+TEST(Config, EveryPluginIsValidatedBeforeAnythingIsBuilt) {
+  // The robot entry comes first and would fail to load its URDF; the typo in
+  // the solver entry at the end must be reported instead.
+  const std::string t =
+      std::string(kBase).replace(std::string(kBase).find("solver: {plugin: ipopt}"), 23,
+                                 "solver: {plugin: ipopt, hesian: exact}") +
+      "robot: {plugin: urdf_robot, urdf: /nonexistent.urdf, joints: [a],\n"
+      "        feet: {left: {frame: l_sole, points: [[0, 0, 0]]}}}\n";
+  expectErrorContaining<ConfigError>([&] { build(t); },
+                                     {"unknown key 'hesian'", "did you mean 'hessian'"});
+}
