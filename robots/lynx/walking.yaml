@@ -23,7 +23,10 @@ robot:
   feet:
     left: {frame: l_sole, rectangle: {x: [0.08, -0.08], y: [0.04, -0.04], z: 0}}
     right: {frame: r_sole, rectangle: {x: [0.08, -0.08], y: [0.04, -0.04], z: 0}}
-  guess_translation: [0.1, 0, 0]  # the paper's first guess: the robot translated to the target
+  # The paper starts from the robot translated to the target; with our exact
+  # Hessian that guess ends in restoration failure (docs/walking.md), the
+  # standing guess plans a step.
+  guess_translation: [0, 0, 0]
 
 dynamics:
   - {plugin: floating_base}
@@ -44,7 +47,10 @@ bounds:
 
 # Weights are reference-settings x 10 (our quadrature weights each knot by dt).
 costs:
-  - {plugin: contact_centroid, name: centroid, reference_offset: [0.1, 0, 0], growth: [30, 30, 1]}
+  # Tuned on lynx: a heavier centroid task with gentler growth than iCub's
+  # reference (100 x 10, growth (30, 30, 1)) makes the step the better optimum.
+  - {plugin: contact_centroid, name: centroid, weight: 20000, reference_offset: [0.1, 0, 0],
+     growth: [3, 3, 1]}
   - {plugin: com_velocity, name: com_velocity, desired_velocity: [0.05, 0, 0], weights: [10, 0.1, 1]}
   - {plugin: frame_orientation, name: torso_orientation, frame: neck_2}
   - {plugin: force_regularization, name: force_regularization}
