@@ -18,7 +18,7 @@ gtest_discover_tests(test_integrators DISCOVERY_TIMEOUT 60)
 
 # malloc is interposed in this binary only; exported so that the dlopen-ed
 # plugins bind to it.
-add_executable(test_integrators_alloc test_allocation.cpp)
+add_executable(test_integrators_alloc test_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/common/malloc_interposer.cpp)
 target_link_libraries(test_integrators_alloc PRIVATE ocelot_integrator_test_support
   GTest::gtest_main)
 set_target_properties(test_integrators_alloc PROPERTIES ENABLE_EXPORTS ON)

@@ -23,7 +23,7 @@ add_dependencies(walking_contacts_tests ${walking_contacts_test_plugins})
 gtest_discover_tests(walking_contacts_tests DISCOVERY_TIMEOUT 60)
 
 # Separate binary: it interposes malloc.
-add_executable(walking_contacts_alloc_tests test_allocation.cpp)
+add_executable(walking_contacts_alloc_tests test_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/common/malloc_interposer.cpp)
 target_link_libraries(walking_contacts_alloc_tests PRIVATE walking_contacts_test_support
   ocelot_core ocelot_walking ocelot_robot GTest::gtest_main Threads::Threads)
 add_dependencies(walking_contacts_alloc_tests ${walking_contacts_test_plugins})

@@ -21,5 +21,5 @@ ocelot_walking_robot_test(walking_robot_tests
   test_urdf_robot.cpp test_floating_base.cpp test_constraints.cpp)
 # Own executable: it interposes malloc to count allocations; exported so that the dlopen-ed
 # plugins resolve malloc to it.
-ocelot_walking_robot_test(walking_robot_allocation_tests test_allocation.cpp)
+ocelot_walking_robot_test(walking_robot_allocation_tests test_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/common/malloc_interposer.cpp)
 set_target_properties(walking_robot_allocation_tests PROPERTIES ENABLE_EXPORTS ON)

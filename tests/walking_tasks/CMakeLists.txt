@@ -23,7 +23,7 @@ gtest_discover_tests(walking_tasks_tests DISCOVERY_TIMEOUT 60)
 
 # malloc is interposed in this binary only; exported so that the dlopen-ed plugins
 # bind to it.
-add_executable(walking_tasks_alloc_tests test_allocation.cpp)
+add_executable(walking_tasks_alloc_tests test_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/common/malloc_interposer.cpp)
 target_link_libraries(walking_tasks_alloc_tests PRIVATE ocelot_walking_tasks_test_support
   GTest::gtest_main)
 set_target_properties(walking_tasks_alloc_tests PROPERTIES ENABLE_EXPORTS ON)
