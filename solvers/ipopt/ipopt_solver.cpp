@@ -12,6 +12,7 @@
 // - Multipliers follow Ipopt's convention: grad f + J^T lambda - z_L + z_U = 0,
 //   with z_L, z_U >= 0.
 #include <dlfcn.h>
+#include <malloc.h>
 
 #include <IpIpoptApplication.hpp>
 #include <IpRegOptions.hpp>
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -385,11 +387,23 @@ StatusInfo mapStatus(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+// MUMPS allocates and frees its multi-megabyte factor workspace at every
+// factorisation. glibc serves such blocks with mmap and returns them with munmap,
+// so every factorisation page-faults and zeroes fresh pages: on the walking
+// problem that was half of the solve time. Serving them from the heap and never
+// trimming it keeps the pages mapped (measured: 15 iterations 6.9 s -> 3.1 s).
+// Process-wide, hence a parameter.
+void retainAllocatorMemory() {
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+}
+
 // ---- the solver -----------------------------------------------------------------------
 
 class IpoptSolver final : public NlpSolver {
  public:
   explicit IpoptSolver(const Params& params) : context_(params.context()) {
+    if (params.getBool("retain_memory")) retainAllocatorMemory();
     app_ = new Ipopt::IpoptApplication();
     Ipopt::OptionsList& o = *app_->Options();
     o.SetIntegerValue("print_level", params.getInt("print_level"));
@@ -539,6 +553,10 @@ Schema ipoptSchema() {
   s.withDefault("print_level", ParamType::Int, "0",
                 "Ipopt console verbosity, 0 (silent) to 12; 5 is Ipopt's usual iteration log")
       .range(0, 12);
+  s.withDefault("retain_memory", ParamType::Bool, "true",
+                "Keep freed memory in the process heap (glibc mallopt: no mmap, no trim) so that "
+                "MUMPS's per-factorisation workspace is not unmapped and page-faulted again each "
+                "time; halves the walking solve time. Process-wide");
   s.withDefault("options", ParamType::Map, "{}",
                 "Any Ipopt 3.11 option by name, e.g. {tol: 1e-6, max_iter: 500, mu_strategy: "
                 "adaptive}; each value is checked against the type and range Ipopt registered. "
