@@ -13,6 +13,7 @@ add_library(ocelot_core SHARED
   src/mpc.cpp
   src/output.cpp
   src/solver.cpp
+  src/visual.cpp
 )
 add_library(ocelot::core ALIAS ocelot_core)
 set_target_properties(ocelot_core PROPERTIES OUTPUT_NAME ocelot EXPORT_NAME core)
@@ -25,9 +26,49 @@ target_compile_definitions(ocelot_core PRIVATE
   OCELOT_BUILD_PLUGIN_DIR="${OCELOT_BUILD_PLUGIN_DIR}"
   OCELOT_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${OCELOT_PLUGIN_SUBDIR}")
 
-add_executable(ocelot_cli cli/main.cpp cli/commands.cpp cli/plot.cpp)
+# `ocelot view` (docs/viewer.md): the replay page (viewer/replay.html, viewer/replay.js) is
+# compiled in; three.js, from the npm registry (`npm ci` in viewer/, run by
+# scripts/install-deps.sh), is copied at configure time into share/ocelot/three of the build tree
+# and installed into share/ocelot/three, where the CLI finds it next to its bin/ folder.
+set(OCELOT_VIEWER_DIR ${PROJECT_SOURCE_DIR}/viewer)
+file(READ ${OCELOT_VIEWER_DIR}/replay.html OCELOT_REPLAY_HTML)
+file(READ ${OCELOT_VIEWER_DIR}/replay.js OCELOT_REPLAY_JS)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${OCELOT_VIEWER_DIR}/replay.html ${OCELOT_VIEWER_DIR}/replay.js)
+configure_file(cli/view_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/view_page.cpp @ONLY)
+set(OCELOT_THREE_NPM ${OCELOT_VIEWER_DIR}/node_modules/three)
+set(OCELOT_THREE_FILES
+  ${OCELOT_THREE_NPM}/build/three.module.js
+  ${OCELOT_THREE_NPM}/examples/jsm/controls/OrbitControls.js
+  ${OCELOT_THREE_NPM}/LICENSE)
+if(EXISTS ${OCELOT_THREE_NPM}/build/three.core.js)  # r172 and later
+  list(APPEND OCELOT_THREE_FILES ${OCELOT_THREE_NPM}/build/three.core.js)
+endif()
+set(OCELOT_THREE_FOUND TRUE)
+foreach(f ${OCELOT_THREE_FILES})
+  if(NOT EXISTS ${f})
+    set(OCELOT_THREE_FOUND FALSE)
+  endif()
+endforeach()
+if(OCELOT_THREE_FOUND)
+  file(STRINGS ${OCELOT_THREE_NPM}/package.json OCELOT_THREE_VERSION REGEX "\"version\"")
+  message(STATUS "three.js for ocelot view: ${OCELOT_THREE_NPM} ${OCELOT_THREE_VERSION}")
+  foreach(f ${OCELOT_THREE_FILES})
+    get_filename_component(name ${f} NAME)
+    configure_file(${f} ${PROJECT_BINARY_DIR}/share/ocelot/three/${name} COPYONLY)
+  endforeach()
+  install(FILES ${OCELOT_THREE_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/ocelot/three)
+else()
+  message(WARNING "three.js not found in ${OCELOT_THREE_NPM}: 'ocelot view' fails until you run "
+                  "'npm ci' in ${OCELOT_VIEWER_DIR} (scripts/install-deps.sh does) and cmake again")
+endif()
+
+add_executable(ocelot_cli cli/main.cpp cli/commands.cpp cli/plot.cpp cli/view.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/view_page.cpp)
 set_target_properties(ocelot_cli PROPERTIES OUTPUT_NAME ocelot)
+target_include_directories(ocelot_cli PRIVATE cli)
 target_link_libraries(ocelot_cli PRIVATE ocelot_core)
+target_compile_definitions(ocelot_cli PRIVATE OCELOT_VIEWER_SOURCE_DIR="${OCELOT_VIEWER_DIR}")
 
 install(TARGETS ocelot_core EXPORT ocelotTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

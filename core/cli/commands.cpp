@@ -87,6 +87,30 @@ Config loadWithOverrides(const Options& o) {
   return c;
 }
 
+// DIR/config.yaml of a run: the config with the --set overrides applied, config_dir naming the
+// original file's directory so that relative paths (a URDF, plugin_path) still resolve, and a
+// comment saying where it came from. `ocelot view DIR` rebuilds the setup from it.
+std::string runConfigYaml(const Config& c, const Options& o) {
+  YAML::Node out(YAML::NodeType::Map);
+  out["config_dir"] = fs::absolute(fs::path(c.dir)).lexically_normal().string();
+  for (auto it = c.root.begin(); it != c.root.end(); ++it)
+    if (it->first.Scalar() != "config_dir") out[it->first.Scalar()] = it->second;
+  YAML::Emitter e;
+  e << out;
+  std::ostringstream os;
+  os << "# Written by `ocelot run` (docs/output-formats.md): the config of this run,\n"
+     << "# " << fs::absolute(fs::path(o.config)).lexically_normal().string() << ",\n";
+  if (o.sets.empty()) {
+    os << "# without overrides.";
+  } else {
+    os << "# with the overrides";
+    for (const auto& s : o.sets) os << " --set '" << s << "'";
+    os << " applied.";
+  }
+  os << " Relative paths resolve against config_dir.\n" << e.c_str() << "\n";
+  return os.str();
+}
+
 void loadPlugins(PluginRegistry& registry, const Config* config) {
   registry.setSearchPath(config ? configPluginDirs(*config) : std::vector<std::string>{});
   registry.loadAll();
@@ -278,7 +302,9 @@ int cmdRun(const std::vector<std::string>& args) {
                    "Solves the problem once, or, when the config has an 'mpc' section, runs the\n"
                    "receding horizon for mpc.duration seconds with a progress line per\n"
                    "iteration. Writes DIR/trajectory.csv and DIR/summary.json as it goes\n"
-                   "(see docs/output-formats.md). Ctrl-C stops cleanly with both files valid.\n";
+                   "(see docs/output-formats.md), and DIR/config.yaml, the config with the\n"
+                   "overrides applied (for 'ocelot view DIR'). Ctrl-C stops cleanly with the\n"
+                   "files valid.\n";
       return 0;
     }
     if (o.output.empty()) throw ConfigError("run: missing --output DIR");
@@ -296,6 +322,7 @@ int cmdRun(const std::vector<std::string>& args) {
     fs::create_directories(o.output);
     const std::string traj_path = (fs::path(o.output) / "trajectory.csv").string();
     const std::string summary_path = (fs::path(o.output) / "summary.json").string();
+    writeFileAtomic((fs::path(o.output) / "config.yaml").string(), runConfigYaml(c, o));
     TrajectoryCsv traj(traj_path, s.problem->layout);
     SummaryData summary;
     summary.is_mpc = s.has_mpc;

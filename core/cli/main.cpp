@@ -21,6 +21,7 @@ const char* kUsage =
     "  check CONFIG [--seed N]         compare every plugin's derivatives with finite\n"
     "                                  differences\n"
     "  plot DIR                        write the paper's figures of a run into DIR/plots/\n"
+    "  view DIR                        write DIR/replay.html, a 3D replay of a run (three.js)\n"
     "\n"
     "Run 'ocelot <command> --help' for a command's options.\n"
     "Plugins are searched in the config's plugin_path, then $OCELOT_PLUGIN_PATH, then\n"
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   if (cmd == "run") return ocelot::cli::cmdRun(args);
   if (cmd == "check") return ocelot::cli::cmdCheck(args);
   if (cmd == "plot") return ocelot::cli::cmdPlot(args);
+  if (cmd == "view") return ocelot::cli::cmdView(args);
   std::cerr << "ocelot: unknown command '" << cmd << "'\n\n" << kUsage;
   return 2;
 }

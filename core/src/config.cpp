@@ -15,9 +15,9 @@ namespace ocelot {
 namespace {
 
 const std::vector<std::string> kTopLevelKeys = {
-    "description",   "plugin_path", "horizon",  "variables",   "bounds", "initial_state",
-    "robot",         "resources",   "dynamics", "constraints", "costs",  "integrator",
-    "transcription", "solver",      "mpc",      "hooks"};
+    "description",   "plugin_path", "horizon",  "variables",   "bounds",    "initial_state",
+    "robot",         "resources",   "dynamics", "constraints", "costs",     "integrator",
+    "transcription", "solver",      "mpc",      "hooks",       "config_dir"};
 
 std::string loc(const Config& c, const YAML::Node& n) {
   return nodeLocation(n, c.file);
@@ -150,6 +150,15 @@ Config parseConfig(const std::string& text, const std::string& name, const std::
   }
   if (!c.root || !c.root.IsMap())
     throw ConfigError(name + ": not a YAML mapping of config sections");
+  // config_dir: where relative paths resolve instead of the file's directory (the DIR/config.yaml
+  // that `ocelot run` writes names the original config's directory).
+  if (const YAML::Node d = c.root["config_dir"]) {
+    if (!d.IsScalar() || d.Scalar().empty())
+      throw ConfigError(nodeLocation(d, name) + ": config_dir must be a directory");
+    fs::path p(d.Scalar());
+    if (p.is_relative()) p = fs::path(dir) / p;
+    c.dir = p.lexically_normal().string();
+  }
   return c;
 }
 

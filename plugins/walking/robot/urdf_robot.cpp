@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "ocelot/error.hpp"
+#include "robot_visual.hpp"
 #include "walking_robot.hpp"
 
 namespace fs = std::filesystem;
@@ -185,7 +186,7 @@ std::shared_ptr<RobotResource> buildUrdfRobot(const BuildContext& ctx, const Par
   opt.joints = p.getStrings("joints");
   opt.locked_joint_positions = jointValues(p, "locked_joints", *urdf, degree);
   for (const Foot& f : feet) opt.frames.push_back(f.frame);
-  auto res = std::make_shared<RobotResource>();
+  auto res = std::make_shared<VisualRobotResource>();  // drawn by `ocelot view`
   try {
     res->model = robot::loadModel(opt);
   } catch (const robot::ModelError& e) {

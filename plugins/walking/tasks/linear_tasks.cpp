@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "ocelot/error.hpp"
+#include "ocelot/visual.hpp"
 #include "ocelot/walking/variables.hpp"
 #include "task_component.hpp"
 #include "task_functions.hpp"
@@ -24,8 +25,25 @@ std::vector<FunctionInput> pointInputs(const RobotResource& robot,
 
 // ---- contact_centroid ---------------------------------------------------------------
 
+// `ocelot view` draws the reference p* (the value the run started with: a hook that moves it
+// during a receding-horizon run is not replayed).
+class ReferenceTrack final : public VisualTrack {
+ public:
+  ReferenceTrack(const std::string& instance, const std::vector<double>& reference)
+      : reference_(reference) {
+    description_.points.push_back(
+        {instance + "_reference", "centroid reference (" + instance + ")", {0.1, 0.6, 0.25, 1}});
+  }
+  const VisualDescription& description() const override { return description_; }
+  void frame(const double*, VisualFrame& out) const override { out.points = reference_; }
+
+ private:
+  std::vector<double> reference_;
+  VisualDescription description_;
+};
+
 // 1/2 sum_a w_a (k_a t_rel + 1)^2 (p_bar_a - p*_a)^2, p_bar the mean of all contact points.
-class ContactCentroid final : public TaskComponent {
+class ContactCentroid final : public TaskComponent, public Visual {
  public:
   ContactCentroid(const BuildContext& ctx, const Params& p)
       : TaskComponent(ctx, p, 100.0 * kReferenceToOurWeight) {
@@ -69,6 +87,9 @@ class ContactCentroid final : public TaskComponent {
     if (name != "reference") return ProblemComponent::setRuntimeParameter(name, value);
     checkRuntimeValue(instance_, name, value, 3);
     *offsets_ = value;
+  }
+  std::unique_ptr<VisualTrack> visualTrack(const std::vector<std::string>&) const override {
+    return std::make_unique<ReferenceTrack>(instance_, *offsets_);
   }
 
  private:
