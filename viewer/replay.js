@@ -408,6 +408,15 @@ function main({ THREE, OrbitControls }) {
       up: camera.up.toArray(), fov: camera.fov,
       width: view.clientWidth, height: view.clientHeight,
     }),
+    // Looks from `position` at `target` (world, m); turns following off.
+    setCamera: (position, target) => {
+      $('follow').checked = false;
+      followOffset = null;
+      camera.position.set(position[0], position[1], position[2]);
+      controls.target.set(target[0], target[1], target[2]);
+      controls.update();
+      render();
+    },
     // A world point in canvas CSS pixels (x right, y down).
     project: (p) => {
       const v = new THREE.Vector3(p[0], p[1], p[2]).project(camera);

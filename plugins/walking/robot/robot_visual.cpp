@@ -122,10 +122,10 @@ std::vector<VisualLink> urdfVisualLinks(const std::string& urdf_path, const std:
     out.name = l.name;
     out.shapes = primitiveShapes(l);
     if (out.shapes.empty() && hasMesh(l)) {
+      // One colour for every stand-in: overlapping capsules of links with different colours
+      // would flicker where their surfaces coincide.
       double rgba[4];
       std::copy(kMeshColour, kMeshColour + 4, rgba);
-      for (const auto& v : l.visual_array)
-        if (v && colourOf(*v, rgba)) break;
       // Parent joint origin (this link's origin) to the child joint origins.
       std::vector<Vector3d> ends, all;
       for (const auto& j : l.child_joints) {
