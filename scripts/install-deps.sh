@@ -8,6 +8,7 @@ packages=(
   liburdfdom-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
+  chromium
   libopenblas0-serial
 )
 missing=()
@@ -19,4 +20,20 @@ if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# Node.js and npm (the machine's own if it has them): the viewer's npm packages, three.js for
+# `ocelot view` and playwright-core + pngjs for its browser test, pinned by viewer/package-lock.json.
+if ! command -v npm > /dev/null 2>&1; then
+  echo "installing: nodejs npm"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+viewer="$(cd "$(dirname "$0")/.." && pwd)/viewer"
+stamp="$viewer/node_modules/.ocelot-package-lock.json"
+if ! cmp -s "$viewer/package-lock.json" "$stamp"; then
+  echo "installing the viewer's npm packages (npm ci in $viewer)"
+  (cd "$viewer" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
+  cp "$viewer/package-lock.json" "$stamp"
 fi
