@@ -304,3 +304,26 @@ TEST(PointVelocityControl, ValueAndDerivatives) {
       build(problemYaml("lynx", "  - {plugin: point_velocity_control, weights: [2, 0, 1]}\n"));
   expectDerivativesPass(w, 7401, 0.5);
 }
+
+// ---- force_rate_control ---------------------------------------------------------------
+
+TEST(ForceRateControl, ValueAndDerivatives) {
+  ocelot::Setup s = build(problemYaml("lynx", "  - {plugin: force_rate_control}\n"));
+  const CostTerm& t = costOf(s, "force_rate_control");
+  EXPECT_DOUBLE_EQ(t.weight.weight, 1.0e-3);
+  Knot k = standingKnot(s);
+  EXPECT_NEAR(evaluate(*s.problem, *t.function, k.z).value, 0.0, 1e-15);
+  k.set(pointName(2, "uf"), {10.0, -20.0, 30.0});
+  k.set(pointName(5, "uf"), {0.0, 4.0, 0.0});
+  const double expected = 0.5 * (100 + 400 + 900) + 0.5 * 16;
+  Evaluated e = evaluate(*s.problem, *t.function, k.z);
+  EXPECT_NEAR(e.value, expected, 1e-11);
+  EXPECT_NEAR(e.hessian(3 * 2 + 1, 3 * 2 + 1), 1.0, 1e-15);
+  expectBuildError("lynx", "  - {plugin: force_rate_control, weights: [1, 1]}\n",
+                   {"key 'weights'"});
+  expectBuildError("lynx", "  - {plugin: force_rate_control, weights: [1, -1, 1]}\n",
+                   {"key 'weights'"});
+  ocelot::Setup w =
+      build(problemYaml("lynx", "  - {plugin: force_rate_control, weights: [2, 0, 1]}\n"));
+  expectDerivativesPass(w, 7402, 0.5);
+}

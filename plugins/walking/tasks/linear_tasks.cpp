@@ -263,6 +263,38 @@ class PointVelocityControl final : public TaskComponent {
   Eigen::Vector3d weights_;
 };
 
+// ---- force_rate_control -------------------------------------------------------------
+
+// With the trapezoidal rule a control enters each defect as u_k + u_k+1, so an
+// alternating +a, -a sequence of force rates changes nothing else: unpenalised,
+// the solver is free to leave u_f bang-bang between +-M_f, and the shifted plan
+// of a receding horizon inherits the oscillation. A small penalty picks the
+// smooth solution.
+class ForceRateControl final : public TaskComponent {
+ public:
+  ForceRateControl(const BuildContext& ctx, const Params& p) : TaskComponent(ctx, p, 1.0e-3) {
+    requirePoints();
+    weights_ = vector3(p, "weights");
+  }
+
+  void bind(const VariableLayout& layout) override {
+    std::vector<FunctionInput> in = pointInputs(*robot_, pointForceControl);
+    for (auto& i : in) i = input(layout, i.variable, 3);
+    std::vector<ResidualRow> rows;
+    for (size_t j = 0; j < in.size(); ++j)
+      for (int a = 0; a < 3; ++a) {
+        ResidualRow r;
+        r.terms = {{3 * static_cast<int>(j) + a, 1.0}};
+        r.weight = weights_[a];
+        rows.push_back(r);
+      }
+    function_ = std::make_shared<QuadraticResidual>("force_rate_control", in, rows);
+  }
+
+ private:
+  Eigen::Vector3d weights_;
+};
+
 }  // namespace
 
 void registerLinearTasks(PluginRegistrar& r) {
@@ -367,6 +399,21 @@ void registerLinearTasks(PluginRegistrar& r) {
       factory<PointVelocityControl>(),
       exampleConfig("variables:\n" + positions.variables + "dynamics:\n" + positions.dynamics +
                     "costs:\n  - {plugin: point_velocity_control}\n"));
+
+  const ExampleVariables force_rates = examplePointVariables("f", "uf", "[1, -2, 40]");
+  r.addComponent(
+      PluginKind::Cost, "force_rate_control",
+      "Regularises the contact-force rate controls, sum 1/2 |u_f,i|^2_W; removes the "
+      "alternating (+a, -a) force-rate sequences the trapezoidal rule cannot see; default weight "
+      "1e-3",
+      Schema()
+          .withDefault("weights", ParamType::DoubleList, "[1, 1, 1]",
+                       "per-component weights W of u_f (world x, y, z)")
+          .size(3)
+          .nonNegative(),
+      factory<ForceRateControl>(),
+      exampleConfig("variables:\n" + force_rates.variables + "dynamics:\n" + force_rates.dynamics +
+                    "costs:\n  - {plugin: force_rate_control}\n"));
 }
 
 }  // namespace ocelot::walking::tasks
