@@ -60,7 +60,8 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
   const int nz = problem.layout.knotSize();
   const int nx = problem.layout.numStates();
   std::vector<std::vector<double>> executed(apply, std::vector<double>(nz));
-  std::vector<double> times(apply), x_next(nx), z(nz);
+  std::vector<double> times(apply), x_next(nx), z(nz), residual;
+  const std::vector<TranscribedNlp::InitialStateRow> initial_rows = nlp.initialStateRows();
 
   for (int it = 0; it < iterations; ++it) {
     if (stop_flag && stop_flag->load()) {
@@ -107,6 +108,11 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
     have_warm = true;
     nlp.setStartTime(rec.t + apply * dt);
     nlp.setInitialState(x_next.data());
+    // The shifted initial-state multipliers are the old first knot's costate;
+    // stationarity at the new first knot fixes them (the rows are g = x_i).
+    if (warm.hasMultipliers() && stationarityResidual(nlp, warm, &residual) >= 0)
+      for (const auto& r : initial_rows)
+        warm.lambda[static_cast<size_t>(r.row)] -= residual[static_cast<size_t>(r.variable)];
   }
   return result;
 }

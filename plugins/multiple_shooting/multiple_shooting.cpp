@@ -345,6 +345,13 @@ class MultipleShootingNlp final : public TranscribedNlp {
     return out;
   }
 
+  std::vector<InitialStateRow> initialStateRows() const override {
+    std::vector<InitialStateRow> rows(init_states_.size());
+    for (size_t r = 0; r < init_states_.size(); ++r)
+      rows[r] = {static_cast<int>(r), init_states_[r]};
+    return rows;
+  }
+
   Violation maxViolation(const double* x) override {
     Violation v;
     for (int i = 0; i < n_; ++i) {

@@ -48,7 +48,51 @@ class FailingSolver final : public NlpSolver {
   int calls_ = 0;
 };
 
+// Delegates to a real solver and records the stationarity residual of every
+// warm start at the first knot's states.
+class StartRecordingSolver final : public NlpSolver {
+ public:
+  explicit StartRecordingSolver(std::shared_ptr<NlpSolver> inner) : inner_(std::move(inner)) {}
+  SolverCapabilities capabilities() const override { return inner_->capabilities(); }
+  SolveResult solve(SparseNlp& nlp, const PrimalDual* start) override {
+    if (start && start->hasMultipliers()) {
+      std::vector<double> r;
+      EXPECT_GE(stationarityResidual(nlp, *start, &r), 0);
+      double first_knot = 0.0, elsewhere = 0.0;
+      auto& tn = dynamic_cast<TranscribedNlp&>(nlp);
+      for (const auto& row : tn.initialStateRows())
+        first_knot = std::max(first_knot, std::abs(r[static_cast<size_t>(row.variable)]));
+      for (double v : r) elsewhere = std::max(elsewhere, std::abs(v));
+      first_knot_residual.push_back(first_knot);
+      max_residual.push_back(elsewhere);
+    }
+    return inner_->solve(nlp, start);
+  }
+  void requestStop() override { inner_->requestStop(); }
+  std::vector<double> first_knot_residual, max_residual;
+
+ private:
+  std::shared_ptr<NlpSolver> inner_;
+};
+
 }  // namespace
+
+TEST(WarmStart, InitialStateMultipliersAreReSolvedAfterTheShift) {
+  // Without the re-solve the shifted multipliers of the initial-state rows are
+  // the old first knot's costate: a stationarity error of about 5 there.
+  ocelot::Setup s = load("double_integrator_mpc.yaml", {"mpc.duration=0.25"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  StartRecordingSolver solver(s.solver);
+  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, nullptr, nullptr);
+  ASSERT_EQ(r.iterations.size(), 5u);
+  ASSERT_EQ(solver.first_knot_residual.size(), 4u);
+  for (size_t i = 0; i < solver.first_knot_residual.size(); ++i) {
+    EXPECT_LT(solver.first_knot_residual[i], 1e-6) << "warm start " << i;
+    // The rest of the shifted point is close to stationary too (the last knot
+    // is extrapolated, which the tolerance allows).
+    EXPECT_LT(solver.max_residual[i], 1.0) << "warm start " << i;
+  }
+}
 
 TEST(WarmStart, ShiftedReSolveTakesFewerIterationsThanCold) {
   ocelot::Setup s = load("double_integrator_mpc.yaml");

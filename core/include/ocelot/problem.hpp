@@ -64,6 +64,14 @@ class TranscribedNlp : public SparseNlp {
   virtual void setInitialGuess(const std::vector<double>& x) = 0;
   // Shift a primal-dual point by `knots` knots, extrapolating the last ones.
   virtual PrimalDual shift(const PrimalDual& point, int knots) const = 0;
+  // The rows that fix the initial state, each g_row = x[variable]. After a
+  // shift the driver re-solves their multipliers for stationarity at the new
+  // first knot (the old ones belong to the old first knot).
+  struct InitialStateRow {
+    int row = 0;
+    int variable = 0;
+  };
+  virtual std::vector<InitialStateRow> initialStateRows() const { return {}; }
   // Largest bound or constraint violation at x and where it is.
   struct Violation {
     double value = 0.0;

@@ -51,6 +51,13 @@ struct SolveResult {
   double eval_time_s = 0.0;  // time spent in function evaluations
 };
 
+// Stationarity residual r = grad f + J^T lambda - z_lower + z_upper of a
+// primal-dual point (Ipopt's sign convention), written into `residual` (size n,
+// may be null); returns the index of its largest entry in absolute value (-1
+// when n = 0 or an evaluation failed). Diagnoses warm starts.
+class SparseNlp;
+int stationarityResidual(SparseNlp& nlp, const PrimalDual& point, std::vector<double>* residual);
+
 class NlpSolver {
  public:
   virtual ~NlpSolver() = default;
