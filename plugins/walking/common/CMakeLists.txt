@@ -1,6 +1,6 @@
 # Types shared by the walking plugins (they cross .so boundaries, so they live
 # in one shared library with their key functions).
-add_library(ocelot_walking SHARED src/resources.cpp)
+add_library(ocelot_walking SHARED src/resources.cpp src/metrics.cpp)
 target_include_directories(ocelot_walking PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
