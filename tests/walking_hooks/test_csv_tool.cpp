@@ -16,9 +16,19 @@ using namespace walking_test;
 
 namespace {
 
+// A directory of this process under the system's temporary directory, removed
+// when the process ends.
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("ocelot_walking_hooks_" + std::to_string(::getpid())) / name;
+  struct Root {
+    fs::path path =
+        fs::temp_directory_path() / ("ocelot_walking_hooks_" + std::to_string(::getpid()));
+    ~Root() {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+    }
+  };
+  static const Root root;
+  const fs::path dir = root.path / name;
   fs::create_directories(dir);
   return dir;
 }
