@@ -43,10 +43,11 @@ class HessianIndex {
 class MultipleShootingNlp final : public TranscribedNlp {
  public:
   MultipleShootingNlp(std::shared_ptr<const OcpProblem> problem, Quadrature quadrature,
-                      bool linear_extrapolation)
+                      bool linear_extrapolation, bool drop_fixed_initial_constraints)
       : problem_(std::move(problem)),
         quadrature_(quadrature),
-        linear_extrapolation_(linear_extrapolation) {
+        linear_extrapolation_(linear_extrapolation),
+        drop_fixed_initial_constraints_(drop_fixed_initial_constraints) {
     const OcpProblem& P = *problem_;
     const VariableLayout& L = P.layout;
     nx_ = L.numStates();
@@ -408,6 +409,19 @@ class MultipleShootingNlp final : public TranscribedNlp {
     std::vector<std::vector<int>> tf_map;  // (T, input) Hessian entries, free final time
   };
 
+  // A block at knot 0 that reads only fixed initial states is a function of
+  // constants: its rows are linear combinations of the initial-state rows, and
+  // keeping them makes the constraint Jacobian rank deficient (and active
+  // inequalities degenerate).
+  bool onlyFixedInitialStates(const ConstraintBlock& b) const {
+    const Sparsity& J = b.bound.function->jacobianSparsity();
+    for (int e = 0; e < J.nnz(); ++e) {
+      const int col = knotToNlp(0, b.bound.input_index[J.cols[e]]);
+      if (col >= nx_ || !problem_->initial_state_fixed[col]) return false;
+    }
+    return true;
+  }
+
   int knotToNlp(int k, int zi) const {
     return zi < stride_ ? k * stride_ + zi : K_ * stride_ + (zi - stride_);
   }
@@ -562,6 +576,7 @@ class MultipleShootingNlp final : public TranscribedNlp {
         ConstraintBlock& b = cons_[t];
         const ConstraintTerm& term = P.constraints[t].term;
         if (!term.knots.contains(k, K_)) continue;
+        if (k == 0 && drop_fixed_initial_constraints_ && onlyFixedInitialStates(b)) continue;
         b.knots.push_back(k);
         b.rows.push_back(static_cast<int>(row_info_.size()));
         b.jac_offset.push_back(static_cast<int>(jr.size()));
@@ -649,6 +664,7 @@ class MultipleShootingNlp final : public TranscribedNlp {
   std::shared_ptr<const OcpProblem> problem_;
   Quadrature quadrature_;
   bool linear_extrapolation_;
+  bool drop_fixed_initial_constraints_;
   int nx_ = 0, nu_ = 0, np_ = 0, N_ = 0, K_ = 0, stride_ = 0, n_ = 0;
   int tf_index_ = -1;
   double t0_ = 0.0;
@@ -677,14 +693,16 @@ class MultipleShootingNlp final : public TranscribedNlp {
 
 class MultipleShooting final : public Transcription {
  public:
-  MultipleShooting(Quadrature q, bool linear) : quadrature_(q), linear_(linear) {}
+  MultipleShooting(Quadrature q, bool linear, bool drop)
+      : quadrature_(q), linear_(linear), drop_(drop) {}
   std::unique_ptr<TranscribedNlp> transcribe(std::shared_ptr<const OcpProblem> problem) override {
-    return std::make_unique<MultipleShootingNlp>(std::move(problem), quadrature_, linear_);
+    return std::make_unique<MultipleShootingNlp>(std::move(problem), quadrature_, linear_, drop_);
   }
 
  private:
   Quadrature quadrature_;
   bool linear_;
+  bool drop_;
 };
 
 }  // namespace
@@ -701,16 +719,22 @@ OCELOT_PLUGIN(registrar) {
       .withDefault("shift_extrapolation", ParamType::String, "hold",
                    "How a warm-start shift fills the last knots: hold (repeat the last knot) or "
                    "linear (extrapolate the last interval)")
-      .choices({"hold", "linear"});
+      .choices({"hold", "linear"})
+      .withDefault("fixed_initial_constraints", ParamType::String, "drop",
+                   "Path constraints at knot 0 that read only fixed initial states (e.g. a "
+                   "kinematic consistency of the states): drop (they are constants there, and "
+                   "would make the constraint Jacobian rank deficient) or keep")
+      .choices({"drop", "keep"});
   registrar.addTranscription(
       "multiple_shooting",
       "Direct multiple shooting with a fixed step; sparse Jacobian and exact Lagrangian Hessian",
       schema,
       [](const BuildContext&, const Params& p) {
-        return std::make_shared<MultipleShooting>(p.getString("quadrature") == "trapezoidal"
-                                                      ? Quadrature::Trapezoidal
-                                                      : Quadrature::LeftRectangle,
-                                                  p.getString("shift_extrapolation") == "linear");
+        return std::make_shared<MultipleShooting>(
+            p.getString("quadrature") == "trapezoidal" ? Quadrature::Trapezoidal
+                                                       : Quadrature::LeftRectangle,
+            p.getString("shift_extrapolation") == "linear",
+            p.getString("fixed_initial_constraints") == "drop");
       },
       R"(
 horizon: {intervals: 10, final_time: 1.0}

@@ -144,3 +144,51 @@ TEST(NlpCheck, FreeFinalTimeColumns) {
   CheckReport r = checkNlp(*nlp, x, opt);
   EXPECT_TRUE(r.passed) << r.summary();
 }
+
+// A path constraint at knot 0 that reads only fixed initial states is a constant
+// there: multiple_shooting drops it (unless told to keep it), so the constraint
+// Jacobian stays full rank; constraints that read a control stay.
+TEST(NlpCheck, ConstraintsOnFixedInitialStatesAreDroppedAtKnotZero) {
+  auto build = [](const std::string& mode) {
+    const std::string text = R"(
+horizon: {intervals: 4, dt: 0.1}
+dynamics: [{plugin: double_integrator}]
+initial_state: {position: [0], velocity: [0]}
+constraints:
+  - {plugin: variable_range, name: position_range, variable: position, lower: [-1], upper: [2]}
+  - {plugin: variable_range, name: acceleration_range, variable: acceleration, lower: [-3], upper: [3]}
+costs: [{plugin: quadratic, variable: acceleration, weights: [1]}]
+integrator: {plugin: trapezoidal}
+transcription: {plugin: multiple_shooting, fixed_initial_constraints: )" +
+                             mode + R"(}
+solver: {plugin: ipopt}
+)";
+    ocelot::Config c = ocelot::parseConfig(text, "initial constraints", ".");
+    return ocelot::buildSetup(c, loadedRegistry());
+  };
+  ocelot::Setup keep = build("keep"), drop = build("drop");
+  auto nk = keep.transcription->transcribe(keep.problem);
+  auto nd = drop.transcription->transcribe(drop.problem);
+  ASSERT_EQ(nk->structure().num_constraints, nd->structure().num_constraints + 1);
+  auto rowsAtKnot0 = [](ocelot::TranscribedNlp& n, const std::string& plugin) {
+    int count = 0;
+    for (int j = 0; j < n.structure().num_constraints; ++j) {
+      const std::string name = n.constraintName(j);
+      if (name.find("'" + plugin + "'") != std::string::npos &&
+          name.find("knot 0,") != std::string::npos)
+        ++count;
+    }
+    return count;
+  };
+  EXPECT_EQ(rowsAtKnot0(*nk, "position_range"), 1);
+  EXPECT_EQ(rowsAtKnot0(*nd, "position_range"), 0);
+  EXPECT_EQ(rowsAtKnot0(*nd, "acceleration_range"), 1);
+  std::vector<double> x(nd->structure().num_variables);
+  nd->initialGuess(x.data());
+  CheckOptions opt;
+  opt.seed = 13;
+  opt.points = 2;
+  std::cout << "seed " << opt.seed << "\n";
+  CheckReport r = checkNlp(*nd, x, opt);
+  EXPECT_TRUE(r.passed) << r.summary();
+}
