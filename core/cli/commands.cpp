@@ -388,6 +388,14 @@ int cmdRun(const std::vector<std::string>& args) {
                << std::setprecision(2) << rec.t << " s  solve " << std::setprecision(3)
                << rec.solve_time_s << " s  " << rec.solver_iterations << " it  "
                << solveStatusName(rec.status) << (rec.used_fallback ? " (fallback)" : "");
+          if (rec.solve_time_s > 0) {
+            line << "  [eval " << std::setprecision(0) << 100 * rec.eval_time_s / rec.solve_time_s
+                 << "%";
+            if (rec.linear_solver_time_s >= 0)
+              line << ", linear algebra " << 100 * rec.linear_solver_time_s / rec.solve_time_s
+                   << "%";
+            line << "]";
+          }
           for (const auto& h : s.hooks) {
             const std::string p = h->progress();
             if (!p.empty()) line << "  " << p;

@@ -75,6 +75,8 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
     SolveResult sol = solver.solve(nlp, have_warm ? &warm : nullptr);
     rec.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rec.solver_iterations = sol.iterations;
+    rec.eval_time_s = sol.eval_time_s;
+    rec.linear_solver_time_s = sol.linear_solver_time_s;
     rec.status = sol.status;
     rec.message = sol.message;
     rec.objective = sol.objective;

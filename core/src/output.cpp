@@ -113,6 +113,8 @@ std::string summaryJson(const SummaryData& s) {
       const auto& r = s.mpc_iterations[i];
       os << (i ? "," : "") << "\n    {\"t\": " << jsonNumber(r.t)
          << ", \"solve_time_s\": " << jsonNumber(r.solve_time_s)
+         << ", \"eval_time_s\": " << jsonNumber(r.eval_time_s)
+         << ", \"linear_solver_time_s\": " << jsonNumber(r.linear_solver_time_s)
          << ", \"solver_iterations\": " << r.solver_iterations
          << ", \"status\": " << jsonEscape(solveStatusName(r.status))
          << ", \"objective\": " << jsonNumber(r.objective)

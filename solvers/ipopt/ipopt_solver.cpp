@@ -15,8 +15,10 @@
 #include <malloc.h>
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptData.hpp>
 #include <IpRegOptions.hpp>
 #include <IpTNLP.hpp>
+#include <IpTimingStatistics.hpp>
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -471,6 +473,11 @@ class IpoptSolver final : public NlpSolver {
     }
     result.solve_time_s = solvers::secondsSince(t0);
     result.eval_time_s = adapter_->evaluations().timeSeconds();
+    // PDSystemSolverTotal: every factorisation (inertia corrections included) and
+    // back-solve; Ipopt 3.11's own factorisation timer stays 0 with MUMPS.
+    if (Ipopt::IsValid(app_->IpoptDataObject()))
+      result.linear_solver_time_s =
+          app_->IpoptDataObject()->TimingStats().PDSystemSolverTotal().TotalWallclockTime();
     result.iterations = adapter_->iterations();
     describeOutcome(status, nlp, start, result);
     return result;

@@ -18,6 +18,9 @@ struct MpcIterationRecord {
   int index = 0;
   double t = 0.0;  // simulated time at the start of the iteration
   double solve_time_s = 0.0;
+  double eval_time_s = 0.0;  // of solve_time_s: NLP function evaluations
+  double linear_solver_time_s =
+      -1.0;  // of solve_time_s: KKT factorisations and solves (-1: unknown)
   int solver_iterations = 0;
   SolveStatus status = SolveStatus::Failed;
   std::string message;

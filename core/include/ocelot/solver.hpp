@@ -49,6 +49,9 @@ struct SolveResult {
   int iterations = 0;
   double solve_time_s = 0.0;
   double eval_time_s = 0.0;  // time spent in function evaluations
+  // Time in factorisations and solves of the linear (KKT) systems; negative when
+  // the solver does not report it.
+  double linear_solver_time_s = -1.0;
 };
 
 // Stationarity residual r = grad f + J^T lambda - z_lower + z_upper of a
