@@ -17,3 +17,11 @@ if(TARGET ocelot_core)
   target_link_libraries(bench_nlp_walking_size PRIVATE ocelot_core)
   add_dependencies(bench_nlp_walking_size ocelot_examples ocelot_trapezoidal ocelot_multiple_shooting ocelot_ipopt)
 endif()
+
+# --- receding-horizon walk: wall time per MPC iteration and its split ---------------------
+if(TARGET ocelot_core)
+  get_filename_component(OCELOT_BENCH_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
+  add_executable(bench_mpc_walking mpc_walking.cpp)
+  target_link_libraries(bench_mpc_walking PRIVATE ocelot_core)
+  target_compile_definitions(bench_mpc_walking PRIVATE OCELOT_SOURCE_DIR="${OCELOT_BENCH_SOURCE_ROOT}")
+endif()

@@ -28,7 +28,10 @@ robot:
   feet:
     left: {frame: l_sole, rectangle: {x: [0.1265, -0.0635], y: [0.041, -0.049], z: -0.01}}
     right: {frame: r_sole, rectangle: {x: [0.1265, -0.0635], y: [0.041, -0.049], z: -0.01}}
-  guess_translation: [0.1, 0, 0]
+  # The paper starts from the robot translated to the target; with our exact
+  # Hessian that guess ended in restoration failure (docs/walking.md), the
+  # standing guess plans a step.
+  guess_translation: [0, 0, 0]
 
 dynamics:
   - {plugin: floating_base, position_limits: {l_shoulder_roll: [10, 160], r_shoulder_roll: [10, 160]}}
@@ -48,7 +51,10 @@ bounds:
   momentum: {lower: [-.inf, -.inf, -.inf, -10, -10, -10], upper: [.inf, .inf, .inf, 10, 10, 10]}
 
 costs:
-  - {plugin: contact_centroid, name: centroid, reference_offset: [0.1, 0, 0], growth: [30, 30, 1]}
+  # A heavier centroid task with gentler growth than the reference (100 x 10,
+  # growth (30, 30, 1)) makes the step the better optimum (as on lynx).
+  - {plugin: contact_centroid, name: centroid, weight: 20000, reference_offset: [0.1, 0, 0],
+     growth: [3, 3, 1]}
   - {plugin: com_velocity, name: com_velocity, desired_velocity: [0.05, 0, 0], weights: [10, 0.1, 1]}
   - {plugin: frame_orientation, name: torso_orientation, frame: neck_2}
   - {plugin: force_regularization, name: force_regularization}
@@ -57,6 +63,12 @@ costs:
   - {plugin: foot_yaw, name: foot_yaw}
   - {plugin: point_velocity_control, name: point_velocity_control, weights: [1, 1, 5]}
   - {plugin: base_angular_velocity, name: base_angular_velocity}
+  # With the trapezoidal rule a control enters each defect as u_k + u_k+1: the
+  # base linear velocity, the quaternion rate and the force rates are otherwise
+  # free to alternate +a, -a between knots. Small penalties pick the smooth plan.
+  - {plugin: quadratic, name: base_velocity, variable: base_v, weights: [1, 1, 1]}
+  - {plugin: quadratic, name: base_quaternion_rate, variable: base_qdot, weights: [1, 1, 1, 1]}
+  - {plugin: force_rate_control, name: force_rate_control}
 
 integrator: {plugin: trapezoidal}
 transcription: {plugin: multiple_shooting}
@@ -64,4 +76,14 @@ solver:
   plugin: ipopt
   options: {tol: 1.0e-4, constr_viol_tol: 1.0e-4, dual_inf_tol: 1.0, compl_inf_tol: 1.0e-3,
             acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
-            max_iter: 1000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive}
+            max_iter: 3000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
+            # MUMPS's automatic scaling, recomputed at every factorisation, doubled
+            # the time per iteration (docs/walking.md).
+            mumps_scaling: 0}
+
+# Receding horizon: each iteration applies the first 0.1 s and warm-starts the
+# next; the step state machine moves the centroid reference 10 cm at each
+# touch-down and reports the steps in summary.json.
+mpc: {duration: 10.0}
+hooks:
+  - {plugin: walking_steps, advance: 0.1}

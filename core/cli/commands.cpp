@@ -33,7 +33,7 @@ struct Options {
   std::string config;
   std::string output;
   std::vector<std::string> sets;
-  bool json = false, markdown = false, help = false, quiet = false;
+  bool json = false, markdown = false, help = false, quiet = false, single_horizon = false;
   uint64_t seed = 42;
 };
 
@@ -68,6 +68,8 @@ Options parse(const std::vector<std::string>& args, const std::vector<std::strin
       o.markdown = true;
     } else if (a == "--quiet") {
       o.quiet = true;
+    } else if (a == "--single-horizon") {
+      o.single_horizon = true;
     } else if (a == "--seed") {
       o.seed = std::stoull(value());
     } else if (wants_config && o.config.empty()) {
@@ -296,12 +298,15 @@ int cmdCheck(const std::vector<std::string>& args) {
 
 int cmdRun(const std::vector<std::string>& args) {
   try {
-    Options o = parse(args, {"--set", "--output", "--quiet", "--help"}, true, "run");
+    Options o =
+        parse(args, {"--set", "--output", "--quiet", "--single-horizon", "--help"}, true, "run");
     if (o.help) {
-      std::cout << "usage: ocelot run CONFIG --output DIR [--set a.b.c=VALUE]... [--quiet]\n\n"
+      std::cout << "usage: ocelot run CONFIG --output DIR [--set a.b.c=VALUE]... [--quiet]\n"
+                   "                  [--single-horizon]\n\n"
                    "Solves the problem once, or, when the config has an 'mpc' section, runs the\n"
                    "receding horizon for mpc.duration seconds with a progress line per\n"
-                   "iteration. Writes DIR/trajectory.csv and DIR/summary.json as it goes\n"
+                   "iteration (--single-horizon: solve the first horizon only, and write its\n"
+                   "whole plan). Writes DIR/trajectory.csv and DIR/summary.json as it goes\n"
                    "(see docs/output-formats.md), and DIR/config.yaml, the config with the\n"
                    "overrides applied (for 'ocelot view DIR'). Ctrl-C stops cleanly with the\n"
                    "files valid.\n";
@@ -325,6 +330,7 @@ int cmdRun(const std::vector<std::string>& args) {
     writeFileAtomic((fs::path(o.output) / "config.yaml").string(), runConfigYaml(c, o));
     TrajectoryCsv traj(traj_path, s.problem->layout);
     SummaryData summary;
+    if (o.single_horizon) s.has_mpc = false;
     summary.is_mpc = s.has_mpc;
     writeFileAtomic(summary_path, summaryJson(summary));
 

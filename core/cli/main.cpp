@@ -15,7 +15,7 @@ const char* kUsage =
     "commands:\n"
     "  plugins [--json|--markdown]     list every plugin found, with its parameters\n"
     "  validate CONFIG [--set K=V]...  check a config without solving\n"
-    "  run CONFIG --output DIR [--set K=V]...\n"
+    "  run CONFIG --output DIR [--set K=V]... [--single-horizon]\n"
     "                                  solve (or run the receding horizon), writing\n"
     "                                  DIR/summary.json and DIR/trajectory.csv\n"
     "  check CONFIG [--seed N]         compare every plugin's derivatives with finite\n"

@@ -59,6 +59,13 @@ costs:
   - {plugin: foot_yaw, name: foot_yaw}
   - {plugin: point_velocity_control, name: point_velocity_control, weights: [1, 1, 5]}
   - {plugin: base_angular_velocity, name: base_angular_velocity}
+  # With the trapezoidal rule a control enters each defect as u_k + u_k+1: the
+  # base linear velocity, the quaternion rate and the force rates are otherwise
+  # free to alternate +a, -a between knots (a singular KKT matrix, and shifted
+  # warm starts that carry the oscillation). Small penalties pick the smooth plan.
+  - {plugin: quadratic, name: base_velocity, variable: base_v, weights: [1, 1, 1]}
+  - {plugin: quadratic, name: base_quaternion_rate, variable: base_qdot, weights: [1, 1, 1, 1]}
+  - {plugin: force_rate_control, name: force_rate_control}
 
 integrator: {plugin: trapezoidal}
 transcription: {plugin: multiple_shooting}
@@ -67,4 +74,14 @@ solver:
   # Converged = Ipopt success, or "solved to acceptable level" with these tolerances.
   options: {tol: 1.0e-4, constr_viol_tol: 1.0e-4, dual_inf_tol: 1.0, compl_inf_tol: 1.0e-3,
             acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
-            max_iter: 1000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive}
+            max_iter: 1000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
+            # MUMPS's automatic scaling, recomputed at every factorisation, doubled
+            # the time per iteration here (docs/walking.md).
+            mumps_scaling: 0}
+
+# Receding horizon: each iteration applies the first 0.1 s and warm-starts the
+# next; the step state machine moves the centroid reference 10 cm at each
+# touch-down and reports the steps in summary.json.
+mpc: {duration: 10.0}
+hooks:
+  - {plugin: walking_steps, advance: 0.1}

@@ -104,6 +104,23 @@ TEST(Cli, RunWritesSummaryAndTrajectory) {
   EXPECT_EQ(rows, 21);
 }
 
+TEST(Cli, SingleHorizonSolvesAnMpcConfigOnceAndWritesTheWholePlan) {
+  const fs::path dir = fs::temp_directory_path() / "ocelot_cli_single_horizon";
+  fs::remove_all(dir);
+  Result r = run("run " + example("double_integrator_mpc.yaml") + " --output " + dir.string() +
+                 " --single-horizon");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("mpc "), std::string::npos) << r.out;
+  const std::string summary = readFile(dir / "summary.json");
+  EXPECT_NE(summary.find("\"status\": \"success\""), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("mpc_iterations"), std::string::npos) << summary;
+  std::ifstream csv(dir / "trajectory.csv");
+  int rows = -1;  // the header
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 21);  // all knots of the 20-interval horizon
+  fs::remove_all(dir);
+}
+
 TEST(Cli, CheckPassesOnAnExample) {
   Result r = run("check " + example("goddard.yaml") + " --set horizon.intervals=10 --seed 5");
   EXPECT_EQ(r.code, 0) << r.out;
