@@ -50,11 +50,6 @@ Plan solveFirstHorizon() {
   return plan;
 }
 
-const Plan& plan() {
-  static const Plan p = solveFirstHorizon();
-  return p;
-}
-
 double column(const KnotTable& t, int k, const std::string& name) {
   const int c = t.find(name);
   EXPECT_GE(c, 0) << name;
@@ -69,13 +64,12 @@ double footForce(const KnotTable& t, int k, const std::string& foot) {
 
 }  // namespace
 
-TEST(LynxFirstHorizon, Converges) {
-  const Plan& p = plan();
+// One test, so that ctest (a process per test) solves the horizon once.
+TEST(LynxFirstHorizon, ConvergesAndPlansAStepWithValidContactPhysics) {
+  const Plan p = solveFirstHorizon();
   EXPECT_TRUE(solveSucceeded(p.result.status)) << p.result.message;
-}
 
-TEST(LynxFirstHorizon, PlansAStepAfterShiftingTheWeight) {
-  const Plan& p = plan();
+  // A step after a weight shift.
   MetricsSettings settings;
   settings.mass = p.mass;
   const WalkingMetrics m = computeMetrics(p.table, settings);
@@ -106,13 +100,8 @@ TEST(LynxFirstHorizon, PlansAStepAfterShiftingTheWeight) {
     most = std::max(most, footForce(p.table, k, stance) / weight);
   EXPECT_GT(most, 0.75) << "largest share of the weight on the " << stance
                         << " foot before lift-off";
-}
 
-TEST(LynxFirstHorizon, ContactPhysicsHoldAtEveryKnot) {
-  const Plan& p = plan();
-  MetricsSettings settings;
-  settings.mass = p.mass;
-  const WalkingMetrics m = computeMetrics(p.table, settings);
+  // Contact physics at every knot.
   std::cout << metricsJson(m) << "\n";
   EXPECT_GT(m.lowest_height, -1e-3);
   EXPECT_LT(m.max_cone_excess, 1e-4);
