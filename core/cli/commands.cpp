@@ -393,7 +393,8 @@ int cmdRun(const std::vector<std::string>& args) {
           line << "mpc " << std::setw(4) << rec.index << "  t " << std::fixed
                << std::setprecision(2) << rec.t << " s  solve " << std::setprecision(3)
                << rec.solve_time_s << " s  " << rec.solver_iterations << " it  "
-               << solveStatusName(rec.status) << (rec.used_fallback ? " (fallback)" : "");
+               << solveStatusName(rec.status) << (rec.used_fallback ? " (fallback)" : "")
+               << (rec.applied_unconverged ? " (applied)" : "");
           if (rec.solve_time_s > 0) {
             line << "  [eval " << std::setprecision(0) << 100 * rec.eval_time_s / rec.solve_time_s
                  << "%";

@@ -555,7 +555,9 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
     s.instances.emplace_back(e.plugin, e.instance);
   }
   if (const YAML::Node m = root["mpc"]) {
-    checkKeys(c, m, {"duration", "apply_intervals", "max_iterations"}, "mpc");
+    checkKeys(c, m,
+              {"duration", "apply_intervals", "max_iterations", "accept_unconverged_violation"},
+              "mpc");
     s.has_mpc = true;
     if (!m["duration"]) fail(c, m, "mpc: missing key 'duration' (seconds of motion)");
     s.mpc.duration = m["duration"].as<double>();
@@ -565,6 +567,11 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
       fail(c, m["apply_intervals"],
            "mpc: apply_intervals must be between 1 and the horizon's intervals");
     if (m["max_iterations"]) s.mpc.max_iterations = m["max_iterations"].as<int>();
+    if (const YAML::Node a = m["accept_unconverged_violation"]) {
+      s.mpc.accept_unconverged_violation = a.as<double>();
+      if (!(s.mpc.accept_unconverged_violation >= 0))
+        fail(c, a, "mpc: accept_unconverged_violation must be a number >= 0");
+    }
   }
   s.problem = problem;
   return s;

@@ -87,7 +87,11 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
     }
     // A failed solve does not end the run: continue on the shifted last good plan.
     const PrimalDual* plan = &sol.solution;
-    if (!solveSucceeded(sol.status) && have_warm) {
+    if (sol.status == SolveStatus::MaxIterations && settings.accept_unconverged_violation >= 0 &&
+        !sol.solution.x.empty() &&
+        nlp.maxViolation(sol.solution.x.data()).value <= settings.accept_unconverged_violation) {
+      rec.applied_unconverged = true;
+    } else if (!solveSucceeded(sol.status) && have_warm) {
       plan = &warm;
       rec.used_fallback = true;
     }

@@ -118,7 +118,8 @@ std::string summaryJson(const SummaryData& s) {
          << ", \"solver_iterations\": " << r.solver_iterations
          << ", \"status\": " << jsonEscape(solveStatusName(r.status))
          << ", \"objective\": " << jsonNumber(r.objective)
-         << ", \"used_fallback\": " << (r.used_fallback ? "true" : "false") << "}";
+         << ", \"used_fallback\": " << (r.used_fallback ? "true" : "false")
+         << ", \"applied_unconverged\": " << (r.applied_unconverged ? "true" : "false") << "}";
     }
     os << "\n  ]";
   }

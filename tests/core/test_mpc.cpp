@@ -176,6 +176,53 @@ TEST(Mpc, AFailedIterationIsReportedAndTheRunGoesOnFromTheLastGoodPlan) {
     EXPECT_LT(std::abs(positions[i] - positions[i - 1]), 0.1);
 }
 
+// Delegates to a real solver and reports its (converged) result as stopped by
+// the iteration limit at chosen calls.
+class IterationLimitSolver final : public NlpSolver {
+ public:
+  IterationLimitSolver(std::shared_ptr<NlpSolver> inner, int from_call)
+      : inner_(std::move(inner)), from_call_(from_call) {}
+  SolverCapabilities capabilities() const override { return inner_->capabilities(); }
+  SolveResult solve(SparseNlp& nlp, const PrimalDual* start) override {
+    SolveResult r = inner_->solve(nlp, start);
+    if (calls_++ >= from_call_) r.status = SolveStatus::MaxIterations;
+    return r;
+  }
+  void requestStop() override { inner_->requestStop(); }
+
+ private:
+  std::shared_ptr<NlpSolver> inner_;
+  int from_call_;
+  int calls_ = 0;
+};
+
+TEST(Mpc, AFeasibleUnconvergedPlanIsAppliedOnlyWhenAllowed) {
+  for (const bool allow : {false, true}) {
+    std::vector<std::string> sets = {"mpc.duration=0.25"};
+    if (allow) sets.push_back("mpc.accept_unconverged_violation=1e-6");
+    ocelot::Setup s = load("double_integrator_mpc.yaml", sets);
+    auto nlp = s.transcription->transcribe(s.problem);
+    IterationLimitSolver solver(s.solver, 1);
+    MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, nullptr, nullptr);
+    ASSERT_EQ(r.iterations.size(), 5u);
+    EXPECT_FALSE(r.iterations[0].applied_unconverged);
+    for (size_t i = 1; i < r.iterations.size(); ++i) {
+      EXPECT_EQ(r.iterations[i].status, SolveStatus::MaxIterations);
+      EXPECT_EQ(r.iterations[i].applied_unconverged, allow) << i;
+      EXPECT_EQ(r.iterations[i].used_fallback, !allow) << i;
+    }
+  }
+  Config bad = loadConfig(std::string(OCELOT_SOURCE_DIR) + "/examples/double_integrator_mpc.yaml");
+  applyOverride(bad, "mpc.accept_unconverged_violation=-1");
+  try {
+    buildSetup(bad, registry());
+    FAIL() << "a negative accept_unconverged_violation was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("accept_unconverged_violation"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Faults, NaNNamesThePluginAndKnot) {
   ocelot::Setup s = load("double_integrator.yaml", {"horizon.intervals=10"});
   auto nlp = s.transcription->transcribe(s.problem);

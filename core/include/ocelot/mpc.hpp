@@ -25,7 +25,8 @@ struct MpcIterationRecord {
   SolveStatus status = SolveStatus::Failed;
   std::string message;
   double objective = 0.0;
-  bool used_fallback = false;  // the solve failed; the shifted last good solution was applied
+  bool used_fallback = false;        // the solve failed; the shifted last good solution was applied
+  bool applied_unconverged = false;  // iteration limit, but feasible enough: its plan was applied
 };
 
 // What a hook sees after each iteration and may change before the next.
@@ -60,6 +61,10 @@ struct MpcSettings {
   double duration = 1.0;    // simulated seconds
   int apply_intervals = 1;  // intervals applied per iteration
   int max_iterations = -1;  // -1: duration / (apply_intervals * dt)
+  // A solve stopped by its iteration limit is applied when its largest constraint
+  // violation is at most this (a bounded-time MPC iteration); negative: never,
+  // such a solve falls back to the shifted last good plan like any failure.
+  double accept_unconverged_violation = -1.0;
 };
 
 // Called after each iteration (after the hooks) with the executed knot vectors
