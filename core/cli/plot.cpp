@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "csv_fields.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/params.hpp"
 
@@ -36,13 +37,6 @@ namespace ocelot::cli {
 namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  const size_t b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
 
 std::string num(double v) {
   if (std::isnan(v)) return "NaN";
@@ -76,26 +70,6 @@ struct Table {
     return v;
   }
 };
-
-std::vector<std::string> splitFields(const std::string& line) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    out.push_back(
-        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
-
-bool parseNumber(const std::string& field, double& v) {
-  const std::string f = trim(field);
-  if (f.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(f.c_str(), &end);
-  return end == f.c_str() + f.size();
-}
 
 // Reads the table; rows that are incomplete or not numeric are left out and described in one
 // warning. Throws when there is no header or no usable row.

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "csv_fields.hpp"
 #include "ocelot/config.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/output.hpp"
@@ -38,13 +39,6 @@ namespace ocelot::cli {
 namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  const size_t b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
 
 std::string num(double v, const char* format = "%.10g") {
   if (!std::isfinite(v)) return "NaN";
@@ -68,22 +62,6 @@ struct Trajectory {
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;
 };
-
-std::vector<std::string> splitFields(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string f;
-  while (std::getline(ss, f, ',')) out.push_back(trim(f));
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-
-bool parseNumber(const std::string& f, double& v) {
-  if (f.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(f.c_str(), &end);
-  return end == f.c_str() + f.size();
-}
 
 // Complete rows only. A last line without a line end was cut while the file was written: it is
 // left out with a warning, as are rows of the wrong width or with fields that are not numbers.

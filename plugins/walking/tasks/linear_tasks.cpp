@@ -237,16 +237,19 @@ class JointRegularization final : public TaskComponent {
 // ---- point_velocity_control ---------------------------------------------------------
 
 // sum_i 1/2 sum_a W_a u_p,i,a^2.
-class PointVelocityControl final : public TaskComponent {
+// sum 1/2 |u_i|^2_W over the points' control `Control` (u_p or u_f), per-component weights.
+template <std::string (*Control)(const std::string&, int)>
+class PointControlPenalty : public TaskComponent {
  public:
-  PointVelocityControl(const BuildContext& ctx, const Params& p)
-      : TaskComponent(ctx, p, 5.0 * kReferenceToOurWeight) {
+  PointControlPenalty(const BuildContext& ctx, const Params& p, double default_weight,
+                      const char* name)
+      : TaskComponent(ctx, p, default_weight), name_(name) {
     requirePoints();
     weights_ = vector3(p, "weights");
   }
 
   void bind(const VariableLayout& layout) override {
-    std::vector<FunctionInput> in = pointInputs(*robot_, pointVelocityControl);
+    std::vector<FunctionInput> in = pointInputs(*robot_, Control);
     for (auto& i : in) i = input(layout, i.variable, 3);
     std::vector<ResidualRow> rows;
     for (size_t j = 0; j < in.size(); ++j)
@@ -256,11 +259,18 @@ class PointVelocityControl final : public TaskComponent {
         r.weight = weights_[a];
         rows.push_back(r);
       }
-    function_ = std::make_shared<QuadraticResidual>("point_velocity_control", in, rows);
+    function_ = std::make_shared<QuadraticResidual>(name_, in, rows);
   }
 
  private:
+  const char* name_;
   Eigen::Vector3d weights_;
+};
+
+class PointVelocityControl final : public PointControlPenalty<pointVelocityControl> {
+ public:
+  PointVelocityControl(const BuildContext& ctx, const Params& p)
+      : PointControlPenalty(ctx, p, 5.0 * kReferenceToOurWeight, "point_velocity_control") {}
 };
 
 // ---- force_rate_control -------------------------------------------------------------
@@ -270,29 +280,10 @@ class PointVelocityControl final : public TaskComponent {
 // the solver is free to leave u_f bang-bang between +-M_f, and the shifted plan
 // of a receding horizon inherits the oscillation. A small penalty picks the
 // smooth solution.
-class ForceRateControl final : public TaskComponent {
+class ForceRateControl final : public PointControlPenalty<pointForceControl> {
  public:
-  ForceRateControl(const BuildContext& ctx, const Params& p) : TaskComponent(ctx, p, 1.0e-3) {
-    requirePoints();
-    weights_ = vector3(p, "weights");
-  }
-
-  void bind(const VariableLayout& layout) override {
-    std::vector<FunctionInput> in = pointInputs(*robot_, pointForceControl);
-    for (auto& i : in) i = input(layout, i.variable, 3);
-    std::vector<ResidualRow> rows;
-    for (size_t j = 0; j < in.size(); ++j)
-      for (int a = 0; a < 3; ++a) {
-        ResidualRow r;
-        r.terms = {{3 * static_cast<int>(j) + a, 1.0}};
-        r.weight = weights_[a];
-        rows.push_back(r);
-      }
-    function_ = std::make_shared<QuadraticResidual>("force_rate_control", in, rows);
-  }
-
- private:
-  Eigen::Vector3d weights_;
+  ForceRateControl(const BuildContext& ctx, const Params& p)
+      : PointControlPenalty(ctx, p, 1.0e-3, "force_rate_control") {}
 };
 
 }  // namespace
