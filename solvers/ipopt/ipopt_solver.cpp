@@ -105,9 +105,8 @@ std::vector<std::string> registeredOptionNames(const Ipopt::RegisteredOptions& r
 
 // Sets every entry of the `options` map on the application, typed as Ipopt
 // registered it. Throws ConfigError naming the key.
-void applyOptions(Ipopt::IpoptApplication& app, const Params& params,
-                  const std::string& key = "options") {
-  const YAML::Node options = params.node(key);
+void applyOptions(Ipopt::IpoptApplication& app, const Params& params, const std::string& key,
+                  const YAML::Node& options) {
   if (!options || options.IsNull()) return;
   if (!options.IsMap())
     params.fail(key,
@@ -191,6 +190,11 @@ void checkRuntimeLibraries(Ipopt::IpoptApplication& app, const Params& params) {
   };
   check("linear_solver", {"mumps"});
   check("linear_system_scaling", {"none", "slack-based"});
+}
+
+void applyOptions(Ipopt::IpoptApplication& app, const Params& params,
+                  const std::string& key = "options") {
+  applyOptions(app, params, key, params.node(key));
 }
 
 bool userSetOption(const Params& params, const std::string& name) {
@@ -395,6 +399,12 @@ StatusInfo mapStatus(Ipopt::ApplicationReturnStatus s) {
 // problem that was half of the solve time. Serving them from the heap and never
 // trimming it keeps the pages mapped (measured: 15 iterations 6.9 s -> 3.1 s).
 // Process-wide, hence a parameter.
+// Warm-start defaults; `warm_start_options` keys override them one by one.
+constexpr const char* kWarmStartDefaults =
+    "{mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6, warm_start_bound_frac: 1.0e-6, "
+    "warm_start_slack_bound_push: 1.0e-6, warm_start_slack_bound_frac: 1.0e-6, "
+    "warm_start_mult_bound_push: 1.0e-6}";
+
 void retainAllocatorMemory() {
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
@@ -424,8 +434,10 @@ class IpoptSolver final : public NlpSolver {
     if (init != Ipopt::Solve_Succeeded)
       params.fail("options", "Ipopt could not be initialised with these options (status " +
                                  std::to_string(static_cast<int>(init)) + ")");
-    // Options for warm-started solves: the cold set plus `warm_start_options`.
+    // Options for warm-started solves: the cold set, the warm defaults, then the
+    // user's `warm_start_options` on top (setting one key keeps the other defaults).
     cold_options_ = *app_->Options();
+    applyOptions(*app_, params, "warm_start_options", YAML::Load(kWarmStartDefaults));
     applyOptions(*app_, params, "warm_start_options");
     warm_options_ = *app_->Options();
     *app_->Options() = cold_options_;
@@ -570,13 +582,13 @@ Schema ipoptSchema() {
                 "These override `hessian` and `print_level`. warm_start_init_point is set per "
                 "solve (yes when the start carries multipliers); set it to 'no' to never warm "
                 "start the duals");
-  s.withDefault("warm_start_options", ParamType::Map,
-                "{mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6, warm_start_bound_frac: 1.0e-6, "
-                "warm_start_slack_bound_push: 1.0e-6, warm_start_slack_bound_frac: 1.0e-6, "
-                "warm_start_mult_bound_push: 1.0e-6}",
-                "Ipopt options added for warm-started solves only (a start with multipliers, e.g. "
-                "receding-horizon iterations): a small initial barrier and small pushes keep the "
-                "shifted point instead of moving it into the interior");
+  s.withDefault("warm_start_options", ParamType::Map, "{}",
+                std::string("Ipopt options added for warm-started solves only (a start with "
+                            "multipliers, e.g. receding-horizon iterations), on top of these "
+                            "defaults, which a key given here overrides one by one: ") +
+                    kWarmStartDefaults +
+                    ". The small initial barrier and pushes keep the shifted point instead of "
+                    "moving it into the interior");
   return s;
 }
 

@@ -164,6 +164,29 @@ TEST_F(IpoptTest, WarmStartReturnsMultipliersAndUsesThem) {
   EXPECT_LT(again.iterations, base.iterations);
 }
 
+// Setting one warm-start option keeps the other warm-start defaults.
+TEST_F(IpoptTest, WarmStartOptionsAddToTheWarmDefaults) {
+  auto solver = makeSolver(
+      "ipopt",
+      "{print_level: 1, options: {print_user_options: 'yes'}, warm_start_options: {max_iter: 2}}");
+  Hs071 nlp;
+  const SolveResult base = solver->solve(nlp, nullptr);
+  ASSERT_TRUE(solveSucceeded(base.status));
+  testing::internal::CaptureStdout();
+  const SolveResult warm = solver->solve(nlp, &base.solution);
+  const std::string log = testing::internal::GetCapturedStdout();
+  EXPECT_LE(warm.iterations, 2);
+  const auto userValue = [&](const std::string& name) {
+    const size_t at = log.find(" " + name + " = ");
+    return at == std::string::npos ? std::string("(not set)")
+                                   : log.substr(at + 1, log.find('\n', at + 1) - at - 1);
+  };
+  std::cout << userValue("max_iter") << "\n" << userValue("mu_init") << "\n";
+  EXPECT_NE(userValue("max_iter").find("= 2"), std::string::npos) << log;
+  EXPECT_NE(userValue("mu_init").find("= 0.0001"), std::string::npos) << log;
+  EXPECT_NE(userValue("warm_start_bound_push").find("= 1e-06"), std::string::npos) << log;
+}
+
 TEST_F(IpoptTest, WarmStartOfWrongSizeIsRefused) {
   auto solver = makeSolver("ipopt");
   Hs071 nlp;
