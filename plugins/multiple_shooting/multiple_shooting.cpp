@@ -422,6 +422,18 @@ class MultipleShootingNlp final : public TranscribedNlp {
     return true;
   }
 
+  bool rowReadsOnlyFixedInitialStates(const ConstraintBlock& b, int row) const {
+    const Sparsity& J = b.bound.function->jacobianSparsity();
+    bool any = false;
+    for (int e = 0; e < J.nnz(); ++e) {
+      if (J.rows[e] != row) continue;
+      any = true;
+      const int col = knotToNlp(0, b.bound.input_index[J.cols[e]]);
+      if (col >= nx_ || !problem_->initial_state_fixed[col]) return false;
+    }
+    return any;
+  }
+
   int knotToNlp(int k, int zi) const {
     return zi < stride_ ? k * stride_ + zi : K_ * stride_ + (zi - stride_);
   }
@@ -593,7 +605,13 @@ class MultipleShootingNlp final : public TranscribedNlp {
           info.term = static_cast<int>(t);
           info.slot = cons_slot[t] + r;
           slot_rows_[info.slot][k] = static_cast<int>(row_info_.size());
-          addRow(info, term.lower[r], term.upper[r]);
+          // A row of a kept term that still reads only fixed initial states is a
+          // constant: it is kept, without bounds, so that it cannot be active
+          // together with the initial-state rows (dependent gradients).
+          if (k == 0 && drop_fixed_initial_constraints_ && rowReadsOnlyFixedInitialStates(b, r))
+            addRow(info, -kInf, kInf);
+          else
+            addRow(info, term.lower[r], term.upper[r]);
         }
         b.data.emplace_back(b.bound);
       }
@@ -723,7 +741,8 @@ OCELOT_PLUGIN(registrar) {
       .withDefault("fixed_initial_constraints", ParamType::String, "drop",
                    "Path constraints at knot 0 that read only fixed initial states (e.g. a "
                    "kinematic consistency of the states): drop (they are constants there, and "
-                   "would make the constraint Jacobian rank deficient) or keep")
+                   "would make the constraint Jacobian rank deficient; single rows of other "
+                   "terms that read only fixed states lose their bounds) or keep")
       .choices({"drop", "keep"});
   registrar.addTranscription(
       "multiple_shooting",

@@ -159,6 +159,55 @@ TEST(ContactPoints, VelocityGateStopsPlanarMotionOnTheSurfaceOnly) {
   }
 }
 
+// planar_gate_floor eps: tau = R diag(tanh(k_t h) + eps, ..., 1); a point on the
+// ground moves at eps u_p, and the floor adds to the gate above it too.
+TEST(ContactPoints, PlanarGateFloorLetsAContactSlideAtMostEpsTimesTheControl) {
+  const double eps = 1e-3;
+  ocelot::Setup s =
+      buildProblem("dynamics: [{plugin: contact_points, planar_gate_floor: 0.001}]\n");
+  const Eigen::Vector3d uf(1, -2, 3), up(1.5, -1.0, 0.5);
+  for (double h : {0.0, 0.001, 0.05}) {
+    auto v = pointRate(s, {0.2, 0.1, h}, uf, up);
+    const double g = std::tanh(kKt * h) + eps;
+    EXPECT_NEAR(v[3], g * up.x(), 1e-15) << h;
+    EXPECT_NEAR(v[4], g * up.y(), 1e-15) << h;
+    EXPECT_NEAR(v[5], up.z(), 1e-15) << h;
+  }
+}
+
+// At knot 0 the height row of each point reads only the fixed initial position:
+// multiple_shooting keeps it without bounds (it would be active together with
+// the initial-state row of the same variable), and the other rows of the term,
+// which read the force-rate control, keep theirs.
+TEST(ContactPoints, HeightRowsAtKnotZeroReadingFixedStatesLoseTheirBounds) {
+  ocelot::Setup s = buildProblem("dynamics: [{plugin: contact_points}]\n");
+  auto nlp = s.transcription->transcribe(s.problem);
+  const int m = nlp->structure().num_constraints, n = nlp->structure().num_variables;
+  std::vector<double> xl(n), xu(n), gl(m), gu(m);
+  nlp->bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  int relaxed = 0, bounded_heights = 0, bounded_rates = 0;
+  for (int j = 0; j < m; ++j) {
+    const std::string name = nlp->constraintName(j);
+    const bool knot0 = name.find("knot 0,") != std::string::npos;
+    if (name.find(" height'") != std::string::npos) {
+      if (knot0) {
+        EXPECT_TRUE(std::isinf(gl[j]) && std::isinf(gu[j])) << name;
+        relaxed += knot0;
+      } else {
+        EXPECT_EQ(gl[j], 0.0) << name;
+        ++bounded_heights;
+      }
+    }
+    if (knot0 && name.find("force_rate_lower'") != std::string::npos) {
+      EXPECT_EQ(gl[j], 0.0) << name;
+      ++bounded_rates;
+    }
+  }
+  EXPECT_EQ(relaxed, 8);
+  EXPECT_EQ(bounded_heights, 16);
+  EXPECT_EQ(bounded_rates, 8);
+}
+
 TEST(ContactPoints, ForceRateIsFreeWithinMfInContactAndDissipatesAwayFromIt) {
   ocelot::Setup s = buildProblem("dynamics: [{plugin: contact_points}]\n");
   const Eigen::Vector3d f(3.0, -2.0, 50.0);

@@ -2,7 +2,10 @@
 //
 // Per contact point i: states f_i (force, world), p_i (position, world); controls
 // u_f (force rate, world) and u_p (velocity control, plane coordinates).
-//   f' = u_f,   p' = tau(p) u_p,   tau(p) = R_plane(p) diag(tanh(k_t h), tanh(k_t h), 1)
+//   f' = u_f,   p' = tau(p) u_p,   tau(p) = R_plane(p) diag(g, g, 1), g = tanh(k_t h) + eps
+// eps (planar_gate_floor, default 0 as in the paper) keeps the planar defects of a
+// flat foot's points independent in stance: with g = 0 its 8 planar rows act on 3
+// planar degrees of freedom and their multipliers diverge (docs/walking.md).
 // and the constraints, with delta = sech(k_h h(p)), f_n = n^T f, u_n = n^T u_f:
 //   u_n + K_f (1 - delta) f_n + delta M_fn >= 0     (eq. 7, lower)
 //   u_n + K_f (1 - delta) f_n - delta M_fn <= 0     (eq. 7, upper)
@@ -81,7 +84,7 @@ T row(const S* R, int r, const T* v) {
 }
 
 struct Settings {
-  double friction, k_h, k_t, K_f;
+  double friction, k_h, k_t, K_f, gate_floor;
   std::vector<double> M_f, M_V;
 };
 
@@ -93,6 +96,7 @@ class ContactPoints final : public ProblemComponent {
     s_.k_h = p.getDouble("k_h");
     s_.k_t = p.getDouble("k_t");
     s_.K_f = p.getDouble("K_f");
+    s_.gate_floor = p.getDouble("planar_gate_floor");
     s_.M_f = p.getDoubles("M_f");
     s_.M_V = p.getDoubles("M_V");
     resolveSurface(ctx, p);
@@ -152,6 +156,7 @@ class ContactPoints final : public ProblemComponent {
     constraints_.clear();
     const Geometry g = geometry_;
     const double k_t = s_.k_t, k_h = s_.k_h, K_f = s_.K_f, M_n = s_.M_f[2];
+    const double gate_floor = s_.gate_floor;
     const double mu2 = s_.friction * s_.friction;
     for (size_t k = 0; k < points_.size(); ++k) {
       const PointRef& r = points_[k];
@@ -165,12 +170,12 @@ class ContactPoints final : public ProblemComponent {
       auto dyn =
           makeAutoDiffFunction("point_dynamics " + r.label,
                                {{r.position, 3}, {r.force_control, 3}, {r.velocity_control, 3}}, 6,
-                               [g, k_t](const auto* z, const KnotContext&, auto* out) {
+                               [g, k_t, gate_floor](const auto* z, const KnotContext&, auto* out) {
                                  using T = std::decay_t<decltype(*z)>;
                                  const T* p = z;
                                  const T* uf = z + 3;
                                  const T* up = z + 6;
-                                 const T gate = ad::tanh(k_t * g.height(p));
+                                 const T gate = ad::tanh(k_t * g.height(p)) + gate_floor;
                                  const T v[3] = {gate * up[0], gate * up[1], up[2]};
                                  for (int i = 0; i < 3; ++i) out[i] = uf[i];
                                  g.withFrame(p, [&](const auto* R) {

@@ -78,6 +78,12 @@ Schema contactPointsSchema() {
       .withDefault("k_t", ParamType::Double, "10",
                    "scaling of the planar velocity gate tanh(k_t h(p)) of p' = tau(p) u_p [1/m]")
       .positive()
+      .withDefault("planar_gate_floor", ParamType::Double, "0",
+                   "eps added to the planar velocity gate, tanh(k_t h(p)) + eps: a point in "
+                   "contact may slide at up to eps M_V. 0 is the paper's model; a small eps "
+                   "(1e-3) keeps the planar rows of a flat foot's points linearly independent "
+                   "in stance, which bounds their multipliers in warm-started solves")
+      .range(0.0, 1.0)
       .withDefault("K_f", ParamType::Double, "200",
                    "dissipation rate of the normal force away from the surface, u_n = -K_f f_n "
                    "[1/s]")
