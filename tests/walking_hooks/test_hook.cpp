@@ -284,6 +284,66 @@ TEST(WalkingStepsHook, FeedsEveryAppliedKnot) {
             "\"touchdown_time\": 1, \"advance_m\": 0.2}]");
 }
 
+// advance_on: planned_centroid: the reference moves when the plan's centroid at
+// 30% of the horizon (knot 1 of 3 here) is within the tolerance of it, once per
+// iteration, and executed touch-downs no longer move it (they are still steps).
+TEST(WalkingStepsHook, PlannedCentroidRuleMovesTheReferenceWhenThePlanReachesIt) {
+  ocelot::Setup s =
+      build(kProblem, "{plugin: walking_steps, advance: 0.1, advance_on: planned_centroid}");
+  MpcHook& hook = *s.hooks[0];
+  FakeContext ctx(s);
+  Walk walk(s);
+  const std::vector<double> start = ctx.parameter("centroid", "reference");
+  hook.onStart(ctx);
+  // Both feet moved by `d`: the centroid of the 8 points is (d.x, d.y, 0).
+  const auto standingAt = [&](double x, double y) {
+    const Eigen::Vector3d d(x, y, 0);
+    const Eigen::Vector3d offset[2] = {d, d};
+    return walk.knot(offset);
+  };
+  const Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d still[2] = {origin, origin};
+  struct Case {
+    double planned_x, planned_y;  // the plan's centroid at knot 1
+    double expected_moves;
+  };
+  const std::vector<Case> cases = {{0.0, 0.0, 0},  // far from the reference: no move
+                                   {start[0] + 0.004, start[1], 1},  // within 5 mm: move by 0.1
+                                   {start[0] + 0.004, start[1], 1},  // now 9.6 cm short: no move
+                                   {start[0] + 0.1, start[1] - 0.003, 2},   // reached again
+                                   {start[0] + 0.2, start[1] + 0.006, 2}};  // 6 mm off: no move
+  for (size_t it = 0; it < cases.size(); ++it) {
+    const double t = 0.1 * static_cast<double>(it);
+    ctx.begin(static_cast<int>(it), t, 1);
+    ctx.setKnot(0, walk.knot(still));
+    ctx.setKnot(1, standingAt(cases[it].planned_x, cases[it].planned_y));
+    ctx.setKnot(2, walk.garbage());
+    hook.onIteration(ctx, ctx.record(t));
+    const std::vector<double> ref = ctx.parameter("centroid", "reference");
+    EXPECT_NEAR(ref[0], start[0] + 0.1 * cases[it].expected_moves, 1e-12) << "iteration " << it;
+    EXPECT_NEAR(ref[1], start[1], 1e-12);
+  }
+  EXPECT_EQ(hook.progress(), "steps 0, reference +2");
+
+  // Executed steps are detected and published, but do not move the reference.
+  ocelot::Setup s2 =
+      build(kProblem, "{plugin: walking_steps, advance: 0.1, advance_on: planned_centroid}");
+  MpcHook& hook2 = *s2.hooks[0];
+  FakeContext ctx2(s2);
+  Walk walk2(s2);
+  hook2.onStart(ctx2);
+  const auto knots = walk2.twoSteps(Eigen::Vector3d(0.2, 0, 0));
+  for (int it = 0; it < static_cast<int>(knots.size()); ++it) {
+    ctx2.begin(it, 0.1 * it, 1);
+    ctx2.setKnot(0, knots[it]);
+    ctx2.setKnot(1, walk2.garbage());  // its centroid is far from the reference
+    ctx2.setKnot(2, walk2.garbage());
+    hook2.onIteration(ctx2, ctx2.record(0.1 * it));
+  }
+  EXPECT_EQ(hook2.progress(), "steps 2, reference +0");
+  EXPECT_NEAR(ctx2.parameter("centroid", "reference")[0], start[0], 1e-12);
+}
+
 TEST(WalkingStepsHook, AdvanceAndDirection) {
   ocelot::Setup s = build(kProblem, "{plugin: walking_steps, advance: 0.05, direction: [0, 2, 0]}");
   MpcHook& hook = *s.hooks[0];

@@ -9,9 +9,25 @@ namespace ocelot::walking::hooks {
 Schema walkingStepsSchema() {
   return Schema()
       .withDefault("advance", ParamType::Double, "0.1",
-                   "distance the centroid task's 'reference' moves along `direction` at every "
-                   "touch-down [m]")
+                   "distance the centroid task's 'reference' moves along `direction` each time "
+                   "a step is completed (see advance_on) [m]")
       .nonNegative()
+      .withDefault("advance_on", ParamType::String, "touchdown",
+                   "when a step counts as completed for moving the reference: touchdown (an "
+                   "executed touch-down, as detected for `steps`) or planned_centroid (the "
+                   "plan's contact-point centroid, planned_centroid_fraction of the horizon "
+                   "ahead, is within planned_centroid_tolerance of the reference; the rule of "
+                   "the paper's implementation, which plans the next step while the current "
+                   "one is in the air)")
+      .choices({"touchdown", "planned_centroid"})
+      .withDefault("planned_centroid_tolerance", ParamType::Double, "0.005",
+                   "advance_on: planned_centroid: the planar distance of the planned centroid "
+                   "from the reference below which the reference moves [m]")
+      .positive()
+      .withDefault("planned_centroid_fraction", ParamType::Double, "0.3",
+                   "advance_on: planned_centroid: the knot checked, as a fraction of the "
+                   "horizon (0: its first knot, 1: its last)")
+      .range(0, 1)
       .withDefault("direction", ParamType::DoubleList, "[1, 0, 0]",
                    "forward direction (world; normalised): the reference moves along it and "
                    "each step's advance_m is measured along it")
@@ -70,7 +86,8 @@ OCELOT_PLUGIN(registrar) {
   using namespace ocelot::walking::hooks;
   registrar.addHook("walking_steps",
                     "Step state machine for the receding-horizon walk: detects steps in the "
-                    "executed knots, moves the centroid reference forward at each touch-down, "
-                    "publishes 'steps' into summary.json",
+                    "executed knots, moves the centroid reference forward each time a step is "
+                    "completed (executed touch-down or planned centroid reached), publishes "
+                    "'steps' into summary.json",
                     walkingStepsSchema(), makeWalkingSteps, walkingStepsExample());
 }

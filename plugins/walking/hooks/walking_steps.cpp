@@ -59,6 +59,9 @@ WalkingStepsHook::WalkingStepsHook(const BuildContext& ctx, const Params& p)
   centroid_task_ = p.getString("centroid_task");
   if (centroid_task_.empty()) p.fail("centroid_task", "must name a contact_centroid instance");
   advance_ = p.getDouble("advance");
+  advance_on_plan_ = p.getString("advance_on") == "planned_centroid";
+  plan_tolerance_ = p.getDouble("planned_centroid_tolerance");
+  plan_fraction_ = p.getDouble("planned_centroid_fraction");
   const std::vector<double> d = p.getDoubles("direction");
   direction_ = Eigen::Vector3d(d[0], d[1], d[2]);
   const double norm = direction_.norm();
@@ -158,18 +161,45 @@ void WalkingStepsHook::onIteration(MpcContext& ctx, const MpcIterationRecord& re
       }
     for (const Step& step : detector_->feed(t, samples_)) {
       (void)step;
-      std::vector<double> reference = ctx.parameter(centroid_task_, "reference");
-      for (int a = 0; a < 3; ++a) reference[a] += advance_ * direction_[a];
-      ctx.setParameter(centroid_task_, "reference", reference);
+      if (!advance_on_plan_) moveReference(ctx);
     }
     fed_any_ = true;
     last_time_ = t;
   }
+  if (advance_on_plan_ && plannedCentroidError(ctx) < plan_tolerance_) moveReference(ctx);
   ctx.publish("steps", stepsJson(detector_->steps()));
 }
 
+void WalkingStepsHook::moveReference(MpcContext& ctx) {
+  std::vector<double> reference = ctx.parameter(centroid_task_, "reference");
+  for (int a = 0; a < 3; ++a) reference[a] += advance_ * direction_[a];
+  ctx.setParameter(centroid_task_, "reference", reference);
+  ++reference_moves_;
+}
+
+double WalkingStepsHook::plannedCentroidError(MpcContext& ctx) {
+  TranscribedNlp& nlp = ctx.nlp();
+  const std::vector<double>& x = ctx.solution();
+  const int last = nlp.numKnots() - 1;
+  const int k = std::clamp(static_cast<int>(std::lround(plan_fraction_ * last)), 0, last);
+  nlp.knotVector(x.data(), k, z_.data());
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (const auto& foot : offsets_)
+    for (const auto& point : foot) {
+      centroid += Eigen::Vector3d(z_[point.first], z_[point.first + 1], z_[point.first + 2]);
+      ++count;
+    }
+  centroid /= std::max(count, 1);
+  const std::vector<double> r = ctx.parameter(centroid_task_, "reference");
+  // Planar: the centroid lies on the ground; the reference's height is not a target.
+  return std::hypot(centroid.x() - r[0], centroid.y() - r[1]);
+}
+
 std::string WalkingStepsHook::progress() const {
-  return "steps " + std::to_string(detector_->steps().size());
+  std::string s = "steps " + std::to_string(detector_->steps().size());
+  if (advance_on_plan_) s += ", reference +" + std::to_string(reference_moves_);
+  return s;
 }
 
 std::shared_ptr<MpcHook> makeWalkingSteps(const BuildContext& ctx, const Params& params) {

@@ -1,9 +1,13 @@
 #pragma once
 // The walking_steps hook: a step state machine for the receding-horizon walk.
 // After each MPC iteration it feeds the executed knots to a StepDetector
-// (ocelot/walking/metrics.hpp); at every touch-down it moves the contact_centroid
-// task's runtime parameter `reference` forward, and it publishes the steps so far
-// as `steps` in summary.json.
+// (ocelot/walking/metrics.hpp) and publishes the steps so far as `steps` in
+// summary.json. It moves the contact_centroid task's runtime parameter
+// `reference` forward when a step is completed: at every executed touch-down
+// (advance_on: touchdown), or when the plan's centroid has reached the
+// reference a fraction of the horizon ahead (advance_on: planned_centroid, the
+// rule of the authors' implementation: the next step is planned while the
+// current one is still in the air).
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -31,6 +35,10 @@ class WalkingStepsHook final : public MpcHook {
 
  private:
   void resolve(MpcContext& ctx);
+  void moveReference(MpcContext& ctx);
+  // Planar distance of the plan's contact-point centroid at the checked knot
+  // from the reference.
+  double plannedCentroidError(MpcContext& ctx);
 
   std::string instance_;
   Params params_;
@@ -38,6 +46,10 @@ class WalkingStepsHook final : public MpcHook {
   std::shared_ptr<const WalkingSurface> surface_;  // null: flat ground z = 0
   std::string centroid_task_;
   double advance_ = 0.1;
+  bool advance_on_plan_ = false;
+  double plan_tolerance_ = 0.005;
+  double plan_fraction_ = 0.3;
+  int reference_moves_ = 0;
   Eigen::Vector3d direction_ = Eigen::Vector3d::UnitX();  // unit
   std::unique_ptr<StepDetector> detector_;
 
