@@ -111,6 +111,7 @@ inline const char* kAllConstraints =
     "  - {plugin: contact_kinematics}\n"
     "  - {plugin: unit_quaternion}\n"
     "  - {plugin: feet_lateral_distance}\n"
+    "  - {plugin: feet_sagittal_distance}\n"
     "  - {plugin: com_height_bound}";
 inline std::vector<std::string> allStandIns(int per_foot = 4) {
   std::vector<std::string> v = {kCom, kMomentum};

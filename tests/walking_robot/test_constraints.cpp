@@ -119,6 +119,11 @@ TEST(RobotConstraints, LynxStandingValuesMatchItsReadme) {
   const Fn lateral = constraintNamed(s, "feet_lateral_distance");
   EXPECT_NEAR(lateral.eval(z)[0], 0.14, 1e-9);
   EXPECT_DOUBLE_EQ(lateral.term->lower[0], 0.10);  // paper Sec. II-F default
+  // Side by side: no sagittal distance; bounded both ways by the default 0.25 m.
+  const Fn sagittal = constraintNamed(s, "feet_sagittal_distance");
+  EXPECT_NEAR(sagittal.eval(z)[0], 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(sagittal.term->lower[0], -0.25);
+  EXPECT_DOUBLE_EQ(sagittal.term->upper[0], 0.25);
   // Half the standing CoM height.
   const Fn height = constraintNamed(s, "com_height");
   EXPECT_NEAR(height.term->lower[0], 0.5 * 0.5265, 1e-4);
@@ -183,6 +188,7 @@ TEST(RobotConstraints, KinematicValuesMatchTheWorldFormulas) {
           robot::frameRotation(m, d, r.frame_index).transpose() *
           (robot::framePosition(m, d, l.frame_index) - robot::framePosition(m, d, r.frame_index));
       EXPECT_NEAR(constraintNamed(s, "feet_lateral_distance").eval(k.z)[0], rel.y(), 1e-12);
+      EXPECT_NEAR(constraintNamed(s, "feet_sagittal_distance").eval(k.z)[0], rel.x(), 1e-12);
       // CoM.
       set(s, k.z, kCom, Vector3d::Zero());
       const std::vector<double> c = constraintNamed(s, "com_consistency").eval(k.z);

@@ -327,15 +327,18 @@ class ContactKinematics final : public BlockFunction {
 
 // ---- e_2^T (position of the left sole in the right sole frame) >= d_min ----------------
 // z = s: the relative position depends on the joints only.
-class FeetLateralDistance final : public BlockFunction {
+// One coordinate (axis 0: x, 1: y) of the left sole origin in the right sole frame.
+class FeetRelativePosition final : public BlockFunction {
  public:
-  FeetLateralDistance(std::shared_ptr<const robot::Model> model, const Foot& left,
-                      const Foot& right)
-      : BlockFunction("feet_lateral_distance", {{kJoints, model->numJoints()}},
-                      {"y of " + left.frame + " in " + right.frame}),
+  FeetRelativePosition(std::shared_ptr<const robot::Model> model, const Foot& left,
+                       const Foot& right, int axis, const std::string& name)
+      : BlockFunction(
+            name, {{kJoints, model->numJoints()}},
+            {std::string(axis == 0 ? "x" : "y") + " of " + left.frame + " in " + right.frame}),
         model_(std::move(model)),
         left_(left.frame_index),
-        right_(right.frame_index) {
+        right_(right.frame_index),
+        axis_(axis) {
     const robot::Dependencies dep = robot::relativePositionDependencies(*model_, left_, right_);
     addJacobian(0, mapColumns(dep.jacobian, 7, model_->nq(), 0));
     addHessianLower(mapColumns(dep.hessian, 7, model_->nq(), 0));
@@ -358,20 +361,22 @@ class FeetLateralDistance final : public BlockFunction {
   void evaluate(const double* z, const KnotContext&, FunctionData* data,
                 double* out) const override {
     auto& d = prepare(z, data);
-    out[0] = robot::relativePosition(*model_, d.robot.data(), left_, Vector3d::Zero(), right_)[1];
+    out[0] =
+        robot::relativePosition(*model_, d.robot.data(), left_, Vector3d::Zero(), right_)[axis_];
   }
 
  protected:
   void fillJacobian(const double* z, const KnotContext&, BlockData& base) const override {
     auto& d = prepare(z, &base);
     robot::relativePositionJacobian(*model_, d.robot.data(), left_, Vector3d::Zero(), right_, d.Jr);
-    d.J.row(0) = d.Jr.row(1).tail(model_->numJoints());
+    d.J.row(0) = d.Jr.row(axis_).tail(model_->numJoints());
   }
   void fillHessian(const double* z, const KnotContext&, const double* w,
                    BlockData& base) const override {
     auto& d = prepare(z, &base);
     const int n = model_->numJoints();
-    d.lambda[1] = w[0];
+    d.lambda.setZero();
+    d.lambda[axis_] = w[0];
     robot::relativePositionHessian(*model_, d.robot.data(), left_, Vector3d::Zero(), right_,
                                    d.lambda, d.Hr);
     d.H = d.Hr.bottomRightCorner(n, n);
@@ -386,6 +391,7 @@ class FeetLateralDistance final : public BlockFunction {
   }
   std::shared_ptr<const robot::Model> model_;
   robot::FrameIndex left_, right_;
+  int axis_;
 };
 
 // ---- |rho|^2 - 1 = 0 ---------------------------------------------------------------------
@@ -520,10 +526,33 @@ void registerConstraints(PluginRegistrar& registrar) {
         auto robot = robotResource(ctx);
         const Foot& left = robot->foot("left", ctx.instance_name);
         const Foot& right = robot->foot("right", ctx.instance_name);
-        return single(ctx, std::make_shared<FeetLateralDistance>(robot->model, left, right),
+        return single(ctx,
+                      std::make_shared<FeetRelativePosition>(robot->model, left, right, 1,
+                                                             "feet_lateral_distance"),
                       p.getDouble("min_distance"), kInf);
       },
       exampleConfig("constraints: [{plugin: feet_lateral_distance, min_distance: 0.12}]", {}));
+  registrar.addComponent(
+      PluginKind::Constraint, "feet_sagittal_distance",
+      "|x of the left sole in the right sole frame| <= max_distance (a step length the legs "
+      "reach)",
+      Schema()
+          .withDefault("max_distance", ParamType::Double, "0.25",
+                       "largest distance of the left sole origin from the right sole's y-z "
+                       "plane, forward or backward [m]; bounds the stance length, not which "
+                       "foot steps or when")
+          .positive(),
+      [](const BuildContext& ctx, const Params& p) {
+        auto robot = robotResource(ctx);
+        const Foot& left = robot->foot("left", ctx.instance_name);
+        const Foot& right = robot->foot("right", ctx.instance_name);
+        const double d = p.getDouble("max_distance");
+        return single(ctx,
+                      std::make_shared<FeetRelativePosition>(robot->model, left, right, 0,
+                                                             "feet_sagittal_distance"),
+                      -d, d);
+      },
+      exampleConfig("constraints: [{plugin: feet_sagittal_distance, max_distance: 0.2}]", {}));
   registrar.addComponent(
       PluginKind::Constraint, "com_height_bound",
       "com_z >= fraction x the CoM height above the ground in the standing configuration",
