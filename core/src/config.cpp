@@ -556,7 +556,8 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
   }
   if (const YAML::Node m = root["mpc"]) {
     checkKeys(c, m,
-              {"duration", "apply_intervals", "max_iterations", "accept_unconverged_violation"},
+              {"duration", "apply_intervals", "max_iterations", "accept_unconverged_violation",
+               "resume_unconverged"},
               "mpc");
     s.has_mpc = true;
     if (!m["duration"]) fail(c, m, "mpc: missing key 'duration' (seconds of motion)");
@@ -571,6 +572,12 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
       s.mpc.accept_unconverged_violation = a.as<double>();
       if (!(s.mpc.accept_unconverged_violation >= 0))
         fail(c, a, "mpc: accept_unconverged_violation must be a number >= 0");
+    }
+    if (const YAML::Node r = m["resume_unconverged"]) {
+      bool value = false;
+      if (!YAML::convert<bool>::decode(r, value))
+        fail(c, r, "mpc: resume_unconverged must be true or false");
+      s.mpc.resume_unconverged = value;
     }
   }
   s.problem = problem;

@@ -55,7 +55,7 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
   for (auto& h : hooks) h->onStart(*ctx);
 
   MpcResult result;
-  PrimalDual warm;
+  PrimalDual warm, fallback;  // the next start, and the shifted last good plan
   bool have_warm = false;
   const int nz = problem.layout.knotSize();
   const int nx = problem.layout.numStates();
@@ -92,9 +92,12 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
         nlp.maxViolation(sol.solution.x.data()).value <= settings.accept_unconverged_violation) {
       rec.applied_unconverged = true;
     } else if (!solveSucceeded(sol.status) && have_warm) {
-      plan = &warm;
+      plan = &fallback;
       rec.used_fallback = true;
     }
+    const bool resume = rec.used_fallback && settings.resume_unconverged &&
+                        sol.status == SolveStatus::MaxIterations &&
+                        sol.solution.x.size() == plan->x.size();
     if (plan->x.empty())
       throw Error("MPC iteration " + std::to_string(it) + ": the solver returned no point");
     for (int k = 0; k < apply; ++k) {
@@ -110,7 +113,8 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
 
     nlp.knotVector(plan->x.data(), apply, z.data());
     std::copy(z.begin(), z.begin() + nx, x_next.begin());
-    warm = nlp.shift(*plan, apply);
+    fallback = nlp.shift(*plan, apply);
+    warm = resume ? nlp.shift(sol.solution, apply) : fallback;
     have_warm = true;
     nlp.setStartTime(rec.t + apply * dt);
     nlp.setInitialState(x_next.data());

@@ -223,6 +223,67 @@ TEST(Mpc, AFeasibleUnconvergedPlanIsAppliedOnlyWhenAllowed) {
   }
 }
 
+// Delegates to a real solver; at chosen calls it stops after one iteration,
+// reporting the iteration limit with an infeasible iterate (x + 0.01).
+class TruncatingSolver final : public NlpSolver {
+ public:
+  TruncatingSolver(std::shared_ptr<NlpSolver> inner, std::vector<int> truncate_at)
+      : inner_(std::move(inner)), truncate_at_(std::move(truncate_at)) {}
+  SolverCapabilities capabilities() const override { return inner_->capabilities(); }
+  SolveResult solve(SparseNlp& nlp, const PrimalDual* start) override {
+    starts.push_back(start ? start->x : std::vector<double>());
+    SolveResult r = inner_->solve(nlp, start);
+    if (std::find(truncate_at_.begin(), truncate_at_.end(), calls_++) != truncate_at_.end()) {
+      r.status = SolveStatus::MaxIterations;
+      for (double& v : r.solution.x) v += 0.01;
+      iterates.push_back(r.solution.x);
+    }
+    return r;
+  }
+  void requestStop() override { inner_->requestStop(); }
+  std::vector<std::vector<double>> starts, iterates;
+
+ private:
+  std::shared_ptr<NlpSolver> inner_;
+  std::vector<int> truncate_at_;
+  int calls_ = 0;
+};
+
+// resume_unconverged: after a fallback from an iteration-limit stop, the next
+// start is the shifted unconverged iterate; the executed plan is the fallback.
+TEST(Mpc, ResumeUnconvergedWarmStartsFromTheStoppedIterate) {
+  for (const bool resume : {false, true}) {
+    std::vector<std::string> sets = {"mpc.duration=0.3"};
+    if (resume) sets.push_back("mpc.resume_unconverged=true");
+    ocelot::Setup s = load("double_integrator_mpc.yaml", sets);
+    auto nlp = s.transcription->transcribe(s.problem);
+    TruncatingSolver solver(s.solver, {1});
+    MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, nullptr, nullptr);
+    ASSERT_EQ(r.iterations.size(), 6u);
+    ASSERT_EQ(solver.iterates.size(), 1u);
+    EXPECT_TRUE(r.iterations[1].used_fallback);
+    const PrimalDual iterate{solver.iterates[0], {}, {}, {}};
+    const std::vector<double> shifted = nlp->shift(iterate, 1).x;
+    const std::vector<double>& next = solver.starts[2];
+    ASSERT_EQ(next.size(), shifted.size());
+    double gap = 0;
+    for (size_t i = 0; i < next.size(); ++i) gap = std::max(gap, std::abs(next[i] - shifted[i]));
+    if (resume)
+      EXPECT_LT(gap, 1e-12) << "the next start is the shifted stopped iterate";
+    else
+      EXPECT_GT(gap, 1e-3) << "without resume the next start is the shifted last good plan";
+    EXPECT_FALSE(r.iterations[2].used_fallback);
+  }
+  Config bad = loadConfig(std::string(OCELOT_SOURCE_DIR) + "/examples/double_integrator_mpc.yaml");
+  applyOverride(bad, "mpc.resume_unconverged=maybe");
+  try {
+    buildSetup(bad, registry());
+    FAIL() << "resume_unconverged: maybe was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("resume_unconverged"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Faults, NaNNamesThePluginAndKnot) {
   ocelot::Setup s = load("double_integrator.yaml", {"horizon.intervals=10"});
   auto nlp = s.transcription->transcribe(s.problem);

@@ -65,6 +65,11 @@ struct MpcSettings {
   // violation is at most this (a bounded-time MPC iteration); negative: never,
   // such a solve falls back to the shifted last good plan like any failure.
   double accept_unconverged_violation = -1.0;
+  // A solve stopped by its iteration limit whose plan was not applied (the
+  // fallback ran) still warm-starts the next iteration from its own iterate, so
+  // that a search spread over several bounded iterations is not thrown away.
+  // The fallback of the next iteration stays the last good plan.
+  bool resume_unconverged = false;
 };
 
 // Called after each iteration (after the hooks) with the executed knot vectors
