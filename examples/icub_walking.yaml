@@ -35,8 +35,12 @@ robot:
 
 dynamics:
   - {plugin: floating_base, position_limits: {l_shoulder_roll: [10, 160], r_shoulder_roll: [10, 160]}}
+  # planar_gate_floor: with tanh(k_t h) = 0 in stance, the 8 planar rows of a flat
+  # foot's 4 points act on its 3 planar degrees of freedom and their multipliers
+  # diverge in warm starts (1e18 measured); 1e-3 keeps them independent and made
+  # warm-started iterations 10-50x faster (docs/walking.md).
   - {plugin: contact_points, friction: 0.3, k_h: 300, k_t: 10, K_f: 200,
-     M_f: [100, 100, 100], M_V: [2, 2, 5]}
+     M_f: [100, 100, 100], M_V: [2, 2, 5], planar_gate_floor: 1.0e-3}
   - {plugin: centroidal_momentum}
 
 constraints:
@@ -78,12 +82,20 @@ solver:
             acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
             max_iter: 3000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
             # MUMPS's automatic scaling, recomputed at every factorisation, doubled
-            # the time per iteration (docs/walking.md).
-            mumps_scaling: 0}
+            # the time per iteration; SCOTCH ordering: 2-3x cheaper factorisations
+            # than the automatic choice (docs/walking.md).
+            mumps_scaling: 0, mumps_pivot_order: 3}
+  # Receding-horizon iterations: two acceptable iterates in a row end a solve,
+  # and a solve is bounded; the driver then runs the fallback plan and resumes
+  # the search from the stopped iterate (mpc.resume_unconverged).
+  warm_start_options: {acceptable_iter: 2, max_iter: 150}
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the
-# next; the step state machine moves the centroid reference 10 cm at each
-# touch-down and reports the steps in summary.json.
-mpc: {duration: 10.0}
+# next. The step state machine moves the centroid reference 10 cm each time the
+# plan's centroid reaches it 30% of the horizon ahead (the authors' rule: the
+# next step is planned while the current one is in the air; moving it at each
+# executed touch-down made the same foot step again and again), and reports the
+# executed steps in summary.json.
+mpc: {duration: 10.0, resume_unconverged: true}
 hooks:
-  - {plugin: walking_steps, advance: 0.1}
+  - {plugin: walking_steps, advance: 0.1, advance_on: planned_centroid}

@@ -40,7 +40,7 @@ void expectNoAllocation(const std::string& robot) {
     EXPECT_GT(g_allocations.load(), 0) << "malloc is not interposed";
     ++checked;
   }
-  EXPECT_EQ(checked, 1 + 1 + 2 + 1 + 1 + 1 + 2);  // six constraints (two feet) + two dynamics terms
+  EXPECT_EQ(checked, 1 + 1 + 2 + 1 + 1 + 1 + 1 + 2);  // seven constraints (two feet) + two dynamics
 }
 
 TEST(WalkingRobotAllocation, NoneAfterCreateDataOnLynx) {
