@@ -414,12 +414,19 @@ int cmdRun(const std::vector<std::string>& args) {
       int failed = 0;
       for (const auto& r : res.iterations)
         if (!solveSucceeded(r.status)) ++failed;
-      summary.status =
-          res.interrupted ? "interrupted" : (failed == 0 ? "success" : "completed_with_failures");
+      summary.status = res.interrupted      ? "interrupted"
+                       : res.plan_exhausted ? "plan_exhausted"
+                       : failed == 0        ? "success"
+                                            : "completed_with_failures";
       summary.message = std::to_string(res.iterations.size()) + " MPC iterations, " +
                         std::to_string(failed) + " failed";
+      if (res.plan_exhausted) summary.message += "; " + res.message;
       writeFileAtomic(summary_path, summaryJson(summary));
       if (res.interrupted) exit_code = 130;
+      if (res.plan_exhausted) {
+        std::cerr << "ocelot run: " << res.message << "\n";
+        exit_code = 1;
+      }
     }
     g_solver = nullptr;
     return exit_code;

@@ -57,6 +57,7 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
   MpcResult result;
   PrimalDual warm, fallback;  // the next start, and the shifted last good plan
   bool have_warm = false;
+  int fallback_streak = 0;  // consecutive iterations run on the last good plan
   const int nz = problem.layout.knotSize();
   const int nx = problem.layout.numStates();
   std::vector<std::vector<double>> executed(apply, std::vector<double>(nz));
@@ -100,6 +101,19 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
                         sol.solution.x.size() == plan->x.size();
     if (plan->x.empty())
       throw Error("MPC iteration " + std::to_string(it) + ": the solver returned no point");
+    fallback_streak = rec.used_fallback ? fallback_streak + 1 : 0;
+    // The good plan has N intervals; after s fallbacks this iteration would run
+    // its knots s*apply .. and start the next from knot (s+1)*apply.
+    if ((fallback_streak + 1) * apply > problem.horizon.intervals) {
+      result.plan_exhausted = true;
+      result.message = "MPC iteration " + std::to_string(it) + ": " +
+                       std::to_string(fallback_streak) +
+                       " solves in a row failed and the last good plan (" +
+                       std::to_string(problem.horizon.intervals) +
+                       " intervals) has no planned knots left; the run stops";
+      result.iterations.push_back(rec);
+      break;
+    }
     for (int k = 0; k < apply; ++k) {
       nlp.knotVector(plan->x.data(), k, executed[k].data());
       times[k] = nlp.knotTime(plan->x.data(), k);

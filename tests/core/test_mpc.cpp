@@ -176,6 +176,28 @@ TEST(Mpc, AFailedIterationIsReportedAndTheRunGoesOnFromTheLastGoodPlan) {
     EXPECT_LT(std::abs(positions[i] - positions[i - 1]), 0.1);
 }
 
+// Every solve after the first fails: the run goes on from the last good plan
+// while it has planned knots (20 intervals), then stops and says why.
+TEST(Mpc, StopsWhenTheLastGoodPlanIsUsedUp) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml", {"mpc.duration=2.0"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  std::vector<int> all;
+  for (int i = 1; i < 100; ++i) all.push_back(i);
+  FailingSolver solver(s.solver, all);
+  int executed = 0;
+  auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
+                      const MpcIterationRecord&, const MpcContext&) { ++executed; };
+  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
+  EXPECT_TRUE(r.plan_exhausted);
+  std::cout << r.message << "\n";
+  EXPECT_NE(r.message.find("no planned knots left"), std::string::npos) << r.message;
+  // Iteration 0 and 19 fallbacks run (the next start is knot 20, the plan's last);
+  // the 20th fallback would start beyond it.
+  EXPECT_EQ(executed, 20);
+  ASSERT_EQ(r.iterations.size(), 21u);
+  for (size_t i = 1; i < r.iterations.size(); ++i) EXPECT_TRUE(r.iterations[i].used_fallback);
+}
+
 // Delegates to a real solver and reports its (converged) result as stopped by
 // the iteration limit at chosen calls.
 class IterationLimitSolver final : public NlpSolver {

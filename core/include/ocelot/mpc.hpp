@@ -81,6 +81,10 @@ using MpcObserver = std::function<void(const std::vector<std::vector<double>>& k
 struct MpcResult {
   std::vector<MpcIterationRecord> iterations;
   bool interrupted = false;
+  // So many solves in a row failed that the last good plan has no planned knots
+  // left to run: the run stops rather than execute held, inconsistent states.
+  bool plan_exhausted = false;
+  std::string message;
 };
 
 MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& settings,
