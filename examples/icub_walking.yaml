@@ -50,6 +50,9 @@ constraints:
   - {plugin: unit_quaternion}
   - {plugin: feet_lateral_distance, min_distance: 0.10}
   - {plugin: com_height_bound, fraction: 0.5}
+  # A stance the legs reach: without it the same foot stepped again and again
+  # (lynx: 35 cm, then 70 cm).
+  - {plugin: feet_sagittal_distance, max_distance: 0.25}
 
 bounds:
   momentum: {lower: [-.inf, -.inf, -.inf, -10, -10, -10], upper: [.inf, .inf, .inf, 10, 10, 10]}
