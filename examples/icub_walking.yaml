@@ -39,8 +39,10 @@ dynamics:
   # foot's 4 points act on its 3 planar degrees of freedom and their multipliers
   # diverge in warm starts (1e18 measured); 1e-3 keeps them independent and made
   # warm-started iterations 10-50x faster (docs/walking.md).
+  # M_V planar 0.75 m/s (reference: 2): a loaded foot hovering 0.5-0.9 mm up crept
+  # 1.1-1.2 mm per knot at (tanh(k_t h) + eps) M_V (0.94 mm with 1 m/s).
   - {plugin: contact_points, friction: 0.3, k_h: 300, k_t: 10, K_f: 200,
-     M_f: [100, 100, 100], M_V: [2, 2, 5], planar_gate_floor: 1.0e-3}
+     M_f: [100, 100, 100], M_V: [0.75, 0.75, 5], planar_gate_floor: 1.0e-3}
   - {plugin: centroidal_momentum}
 
 constraints:
