@@ -85,9 +85,10 @@ solver:
             acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
             max_iter: 1000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
             # MUMPS's automatic scaling, recomputed at every factorisation, doubled
-            # the time per iteration here; SCOTCH ordering: 2-3x cheaper
-            # factorisations than the automatic choice (docs/walking.md).
-            mumps_scaling: 0, mumps_pivot_order: 3}
+            # the time per iteration. The automatic ordering is kept: SCOTCH (3)
+            # factorises 2-3x faster but makes runs non-reproducible (one CI
+            # first horizon converged to standing; docs/walking.md).
+            mumps_scaling: 0}
   # Receding-horizon iterations: two acceptable iterates in a row end a solve,
   # and a solve is bounded; the driver then runs the fallback plan and resumes
   # the search from the stopped iterate (mpc.resume_unconverged).
