@@ -26,13 +26,17 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "csv_fields.hpp"
+#include "ocelot/csv_fields.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/params.hpp"
 
 namespace fs = std::filesystem;
 
 namespace ocelot::cli {
+
+using csv::parseNumber;
+using csv::splitFields;
+using csv::trim;
 
 namespace {
 

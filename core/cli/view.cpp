@@ -24,8 +24,8 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "csv_fields.hpp"
 #include "ocelot/config.hpp"
+#include "ocelot/csv_fields.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/output.hpp"
 #include "ocelot/registry.hpp"
@@ -35,6 +35,10 @@
 namespace fs = std::filesystem;
 
 namespace ocelot::cli {
+
+using csv::parseNumber;
+using csv::splitFields;
+using csv::trim;
 
 namespace {
 

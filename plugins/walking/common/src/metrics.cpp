@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "ocelot/csv_fields.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/output.hpp"
 
@@ -34,29 +35,8 @@ void KnotTable::addRow(double t, std::vector<double> values) {
   rows.push_back(std::move(values));
 }
 
-namespace {
-
-std::string trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  const size_t b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> splitFields(const std::string& line) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    out.push_back(
-        trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
-}  // namespace
+using csv::splitFields;
+using csv::trim;
 
 KnotTable readTrajectoryCsv(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -1,10 +1,11 @@
 #pragma once
-// Fields of a trajectory.csv line, shared by `ocelot plot` and `ocelot view`.
+// Fields of a trajectory.csv line: `ocelot plot`, `ocelot view` and the walking
+// metrics read them the same way.
 #include <cstdlib>
 #include <string>
 #include <vector>
 
-namespace ocelot::cli {
+namespace ocelot::csv {
 
 inline std::string trim(const std::string& s) {
   const size_t a = s.find_first_not_of(" \t\r");
@@ -35,4 +36,4 @@ inline bool parseNumber(const std::string& field, double& v) {
   return end == f.c_str() + f.size();
 }
 
-}  // namespace ocelot::cli
+}  // namespace ocelot::csv
