@@ -410,12 +410,21 @@ void retainAllocatorMemory() {
   mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
 }
 
+// SCOTCH 7 orders with several threads by default, and its result then depends on
+// their timing: the same walking config ran 598 and 597 Ipopt iterations to different
+// optima. One thread makes the ordering, hence the run, reproducible (measured: same
+// objective to 10 digits after 1000 iterations) and costs ~15% of a 20-iteration solve.
+void setOrderingThreads(int threads) {
+  if (threads > 0) setenv("SCOTCH_PTHREAD_NUMBER", std::to_string(threads).c_str(), 1);
+}
+
 // ---- the solver -----------------------------------------------------------------------
 
 class IpoptSolver final : public NlpSolver {
  public:
   explicit IpoptSolver(const Params& params) : context_(params.context()) {
     if (params.getBool("retain_memory")) retainAllocatorMemory();
+    setOrderingThreads(params.getInt("ordering_threads"));
     app_ = new Ipopt::IpoptApplication();
     Ipopt::OptionsList& o = *app_->Options();
     o.SetIntegerValue("print_level", params.getInt("print_level"));
@@ -576,6 +585,11 @@ Schema ipoptSchema() {
                 "Keep freed memory in the process heap (glibc mallopt: no mmap, no trim) so that "
                 "MUMPS's per-factorisation workspace is not unmapped and page-faulted again each "
                 "time; halves the walking solve time. Process-wide");
+  s.withDefault("ordering_threads", ParamType::Int, "1",
+                "Threads SCOTCH may use to order the KKT matrix (mumps_pivot_order 3); more than "
+                "one makes the ordering, and so the whole run, depend on thread timing. 0 leaves "
+                "SCOTCH_PTHREAD_NUMBER as the environment has it. Process-wide")
+      .range(0, 256);
   s.withDefault("options", ParamType::Map, "{}",
                 "Any Ipopt 3.11 option by name, e.g. {tol: 1e-6, max_iter: 500, mu_strategy: "
                 "adaptive}; each value is checked against the type and range Ipopt registered. "

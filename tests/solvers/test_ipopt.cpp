@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -185,6 +186,21 @@ TEST_F(IpoptTest, WarmStartOptionsAddToTheWarmDefaults) {
   EXPECT_NE(userValue("max_iter").find("= 2"), std::string::npos) << log;
   EXPECT_NE(userValue("mu_init").find("= 0.0001"), std::string::npos) << log;
   EXPECT_NE(userValue("warm_start_bound_push").find("= 1e-06"), std::string::npos) << log;
+}
+
+// A multi-threaded SCOTCH ordering made walking runs non-reproducible.
+TEST_F(IpoptTest, OrderingThreadsSetScotchThreadCount) {
+  unsetenv("SCOTCH_PTHREAD_NUMBER");
+  makeSolver("ipopt", "{ordering_threads: 0}");
+  EXPECT_EQ(std::getenv("SCOTCH_PTHREAD_NUMBER"), nullptr) << "0 leaves the environment alone";
+  makeSolver("ipopt");
+  const char* by_default = std::getenv("SCOTCH_PTHREAD_NUMBER");
+  ASSERT_NE(by_default, nullptr);
+  EXPECT_STREQ(by_default, "1");
+  makeSolver("ipopt", "{ordering_threads: 3}");
+  EXPECT_STREQ(std::getenv("SCOTCH_PTHREAD_NUMBER"), "3");
+  EXPECT_NE(configError("{ordering_threads: -1}").find("ordering_threads"), std::string::npos);
+  makeSolver("ipopt");
 }
 
 TEST_F(IpoptTest, WarmStartOfWrongSizeIsRefused) {
