@@ -48,8 +48,10 @@ constraints:
   - {plugin: feet_lateral_distance, min_distance: 0.10}
   - {plugin: com_height_bound, fraction: 0.5}
   # A stance the legs reach: without it the same foot stepped again and again
-  # (lynx: 35 cm, then 70 cm).
-  - {plugin: feet_sagittal_distance, max_distance: 0.2}
+  # (lynx: 35 cm, then 70 cm). The CoM must get over the front foot before the
+  # rear one lifts, so at 5 cm/s a short stance is what makes steps frequent:
+  # 0.2 m gave 3 steps in 10 s, 0.10 m 4 (docs/walking.md).
+  - {plugin: feet_sagittal_distance, max_distance: 0.10}
 
 bounds:
   momentum: {lower: [-.inf, -.inf, -.inf, -10, -10, -10], upper: [.inf, .inf, .inf, 10, 10, 10]}
@@ -85,10 +87,10 @@ solver:
             acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
             max_iter: 1000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
             # MUMPS's automatic scaling, recomputed at every factorisation, doubled
-            # the time per iteration. The automatic ordering is kept: SCOTCH (3)
-            # factorises 2-3x faster but makes runs non-reproducible (one CI
-            # first horizon converged to standing; docs/walking.md).
-            mumps_scaling: 0}
+            # the time per iteration. SCOTCH orders the KKT matrix for a 3-4x
+            # faster factorisation than the automatic choice (AMF); the plugin's
+            # ordering_threads: 1 keeps it reproducible.
+            mumps_scaling: 0, mumps_pivot_order: 3}
   # Receding-horizon iterations: two acceptable iterates in a row end a solve,
   # and a solve is bounded; the driver then runs the fallback plan and resumes
   # the search from the stopped iterate (mpc.resume_unconverged).
