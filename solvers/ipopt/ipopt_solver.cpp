@@ -601,8 +601,9 @@ Schema ipoptSchema() {
                             "multipliers, e.g. receding-horizon iterations), on top of these "
                             "defaults, which a key given here overrides one by one: ") +
                     kWarmStartDefaults +
-                    ". The small initial barrier and pushes keep the shifted point instead of "
-                    "moving it into the interior");
+                    ". The small pushes keep the shifted point instead of moving it into the "
+                    "interior; mu_init only acts with mu_strategy: monotone (the adaptive "
+                    "strategy picks its own first barrier)");
   return s;
 }
 
