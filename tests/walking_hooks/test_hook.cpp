@@ -344,6 +344,46 @@ TEST(WalkingStepsHook, PlannedCentroidRuleMovesTheReferenceWhenThePlanReachesIt)
   EXPECT_NEAR(ctx2.parameter("centroid", "reference")[0], start[0], 1e-12);
 }
 
+// advance_time spreads each move over MPC iterations; the planned-centroid check
+// compares with where the reference is going, and waits for the move to end.
+TEST(WalkingStepsHook, AdvanceTimeRampsTheReference) {
+  ocelot::Setup s = build(kProblem,
+                          "{plugin: walking_steps, advance: 0.1, advance_on: planned_centroid, "
+                          "advance_time: 0.3}");
+  MpcHook& hook = *s.hooks[0];
+  FakeContext ctx(s);
+  Walk walk(s);
+  const std::vector<double> start = ctx.parameter("centroid", "reference");
+  hook.onStart(ctx);
+  const auto standingAt = [&](double x) {
+    const Eigen::Vector3d d(x, start[1], 0);
+    const Eigen::Vector3d offset[2] = {d, d};
+    return walk.knot(offset);
+  };
+  const Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d still[2] = {origin, origin};
+  struct Case {
+    double planned_x;  // relative to the start reference
+    double expected;   // reference moved so far
+  };
+  const std::vector<Case> cases = {{0.004, 0.1 / 3},  // reached: a move starts
+                                   {0.102, 0.2 / 3},  // at the target, but moving: no new move
+                                   {0.004, 0.1},      // the move ends
+                                   {0.104, 0.1 + 0.1 / 3},  // the target reached: the next move
+                                   {0.0, 0.2 - 0.1 / 3},   {0.0, 0.2}, {0.0, 0.2}};
+  for (size_t it = 0; it < cases.size(); ++it) {
+    const double t = 0.1 * static_cast<double>(it);
+    ctx.begin(static_cast<int>(it), t, 1);
+    ctx.setKnot(0, walk.knot(still));
+    ctx.setKnot(1, standingAt(start[0] + cases[it].planned_x));
+    ctx.setKnot(2, walk.garbage());
+    hook.onIteration(ctx, ctx.record(t));
+    EXPECT_NEAR(ctx.parameter("centroid", "reference")[0], start[0] + cases[it].expected, 1e-9)
+        << "iteration " << it;
+  }
+  EXPECT_EQ(hook.progress(), "steps 0, reference +2");
+}
+
 TEST(WalkingStepsHook, AdvanceAndDirection) {
   ocelot::Setup s = build(kProblem, "{plugin: walking_steps, advance: 0.05, direction: [0, 2, 0]}");
   MpcHook& hook = *s.hooks[0];

@@ -24,6 +24,11 @@ Schema walkingStepsSchema() {
                    "advance_on: planned_centroid: the planar distance of the planned centroid "
                    "from the reference below which the reference moves [m]")
       .positive()
+      .withDefault("advance_time", ParamType::Double, "0",
+                   "time over which the reference makes each move, at a constant rate per "
+                   "MPC iteration [s]; 0 moves it at once. A new move is only considered "
+                   "once the previous one is complete")
+      .nonNegative()
       .withDefault("planned_centroid_fraction", ParamType::Double, "0.3",
                    "advance_on: planned_centroid: the knot checked, as a fraction of the "
                    "horizon (0: its first knot, 1: its last)")

@@ -60,6 +60,7 @@ WalkingStepsHook::WalkingStepsHook(const BuildContext& ctx, const Params& p)
   if (centroid_task_.empty()) p.fail("centroid_task", "must name a contact_centroid instance");
   advance_ = p.getDouble("advance");
   advance_on_plan_ = p.getString("advance_on") == "planned_centroid";
+  advance_time_ = p.getDouble("advance_time");
   plan_tolerance_ = p.getDouble("planned_centroid_tolerance");
   plan_fraction_ = p.getDouble("planned_centroid_fraction");
   const std::vector<double> d = p.getDoubles("direction");
@@ -132,6 +133,7 @@ void WalkingStepsHook::resolve(MpcContext& ctx) {
 
 void WalkingStepsHook::onStart(MpcContext& ctx) {
   resolve(ctx);
+  ramp_time_ = ctx.time();
   ctx.publish("steps", stepsJson(detector_->steps()));
 }
 
@@ -166,15 +168,28 @@ void WalkingStepsHook::onIteration(MpcContext& ctx, const MpcIterationRecord& re
     fed_any_ = true;
     last_time_ = t;
   }
-  if (advance_on_plan_ && plannedCentroidError(ctx) < plan_tolerance_) moveReference(ctx);
+  if (advance_on_plan_ && pending_ <= 0.0 && plannedCentroidError(ctx) < plan_tolerance_)
+    moveReference(ctx);
+  rampReference(ctx);
   ctx.publish("steps", stepsJson(detector_->steps()));
 }
 
 void WalkingStepsHook::moveReference(MpcContext& ctx) {
-  std::vector<double> reference = ctx.parameter(centroid_task_, "reference");
-  for (int a = 0; a < 3; ++a) reference[a] += advance_ * direction_[a];
-  ctx.setParameter(centroid_task_, "reference", reference);
+  pending_ += advance_;
   ++reference_moves_;
+  if (advance_time_ <= 0.0) rampReference(ctx);
+}
+
+void WalkingStepsHook::rampReference(MpcContext& ctx) {
+  const double elapsed = ctx.time() - ramp_time_;
+  ramp_time_ = ctx.time();
+  if (pending_ <= 0.0) return;
+  double move = advance_time_ > 0.0 ? advance_ * elapsed / advance_time_ : pending_;
+  if (move >= pending_ - 1e-12 * advance_) move = pending_;  // the last share ends the move
+  pending_ -= move;
+  std::vector<double> reference = ctx.parameter(centroid_task_, "reference");
+  for (int a = 0; a < 3; ++a) reference[a] += move * direction_[a];
+  ctx.setParameter(centroid_task_, "reference", reference);
 }
 
 double WalkingStepsHook::plannedCentroidError(MpcContext& ctx) {
@@ -191,7 +206,8 @@ double WalkingStepsHook::plannedCentroidError(MpcContext& ctx) {
       ++count;
     }
   centroid /= std::max(count, 1);
-  const std::vector<double> r = ctx.parameter(centroid_task_, "reference");
+  std::vector<double> r = ctx.parameter(centroid_task_, "reference");
+  for (int a = 0; a < 3; ++a) r[a] += pending_ * direction_[a];
   // Planar: the centroid lies on the ground; the reference's height is not a target.
   return std::hypot(centroid.x() - r[0], centroid.y() - r[1]);
 }

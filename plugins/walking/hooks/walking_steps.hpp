@@ -35,9 +35,12 @@ class WalkingStepsHook final : public MpcHook {
 
  private:
   void resolve(MpcContext& ctx);
+  // Starts a move of the reference by `advance` (done at once without advance_time).
   void moveReference(MpcContext& ctx);
+  // Moves the reference by its share of the pending move for the time since the last call.
+  void rampReference(MpcContext& ctx);
   // Planar distance of the plan's contact-point centroid at the checked knot
-  // from the reference.
+  // from the reference's target (where it ends once a pending move is complete).
   double plannedCentroidError(MpcContext& ctx);
 
   std::string instance_;
@@ -50,6 +53,9 @@ class WalkingStepsHook final : public MpcHook {
   double plan_tolerance_ = 0.005;
   double plan_fraction_ = 0.3;
   int reference_moves_ = 0;
+  double advance_time_ = 0.0;
+  double pending_ = 0.0;  // of the current move, still to go along direction_ [m]
+  double ramp_time_ = 0.0;
   Eigen::Vector3d direction_ = Eigen::Vector3d::UnitX();  // unit
   std::unique_ptr<StepDetector> detector_;
 
