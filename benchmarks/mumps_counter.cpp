@@ -1,0 +1,91 @@
+// LD_PRELOAD profiler of MUMPS as Ipopt drives it: the analyses, factorisations
+// and solves, and their times, printed to stderr at exit. Ipopt 3.11 neither
+// counts MUMPS factorisations nor times them apart from the rest of the linear
+// system solve, and an inertia correction factorises again within one iteration:
+// this tool says how an Ipopt iteration's time splits (docs/walking.md).
+//
+//   LD_PRELOAD=build/lib/libocelot_mumps_counter.so build/bin/ocelot run CONFIG --output DIR
+#include <dlfcn.h>
+#include <dmumps_c.h>
+#include <link.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+
+namespace {
+
+using DmumpsEntry = void (*)(DMUMPS_STRUC_C*);
+
+struct JobStats {
+  long calls = 0;
+  double seconds = 0.0;
+};
+
+// MUMPS jobs: 1 analysis, 2 factorisation, 3 solve; everything else (init, end,
+// combined jobs) is counted as "other".
+JobStats g_analysis, g_factorisation, g_solve, g_other;
+long g_min_entries = -1, g_max_entries = 0;
+
+// The real dmumps_c. Ipopt sits in a plugin loaded with RTLD_LOCAL, so RTLD_NEXT
+// may not see it; then the loaded MUMPS library is searched by name.
+DmumpsEntry realEntry() {
+  static DmumpsEntry entry = [] {
+    void* next = dlsym(RTLD_NEXT, "dmumps_c");
+    if (next) return reinterpret_cast<DmumpsEntry>(next);
+    const char* found = nullptr;
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, size_t, void* out) {
+          if (info->dlpi_name && std::strstr(info->dlpi_name, "libdmumps")) {
+            *static_cast<const char**>(out) = info->dlpi_name;
+            return 1;
+          }
+          return 0;
+        },
+        &found);
+    void* lib = found ? dlopen(found, RTLD_NOW | RTLD_NOLOAD) : nullptr;
+    return reinterpret_cast<DmumpsEntry>(lib ? dlsym(lib, "dmumps_c") : nullptr);
+  }();
+  return entry;
+}
+
+void report(const char* what, const JobStats& s) {
+  if (s.calls == 0) return;
+  std::fprintf(stderr, "mumps_counter: %ld %s, %.2f ms each, %.3f s in all\n", s.calls, what,
+               1e3 * s.seconds / static_cast<double>(s.calls), s.seconds);
+}
+
+struct Reporter {
+  ~Reporter() {
+    report("analyses", g_analysis);
+    report("factorisations", g_factorisation);
+    report("solves", g_solve);
+    report("other calls", g_other);
+    if (g_factorisation.calls > 0)
+      std::fprintf(stderr, "mumps_counter: entries in the factors %ld to %ld (INFOG(29))\n",
+                   g_min_entries, g_max_entries);
+  }
+} g_reporter;
+
+}  // namespace
+
+extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
+  const DmumpsEntry real = realEntry();
+  if (!real) {
+    std::fprintf(stderr, "mumps_counter: the MUMPS library is not loaded\n");
+    return;
+  }
+  const int job = id->job;
+  const auto t0 = std::chrono::steady_clock::now();
+  real(id);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  JobStats& s = job == 1 ? g_analysis : job == 2 ? g_factorisation : job == 3 ? g_solve : g_other;
+  ++s.calls;
+  s.seconds += dt;
+  if (job == 2 && id->infog[0] >= 0) {
+    // INFOG(29) < 0 means millions of entries.
+    const long entries = id->infog[28] >= 0 ? id->infog[28] : -1000000L * id->infog[28];
+    if (g_min_entries < 0 || entries < g_min_entries) g_min_entries = entries;
+    if (entries > g_max_entries) g_max_entries = entries;
+  }
+}
