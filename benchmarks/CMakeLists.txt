@@ -1,10 +1,11 @@
 # Benchmarks. Each block is guarded so that the others still configure without it; append
 # new targets below.
 
+get_filename_component(OCELOT_BENCH_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
+
 # --- ocelot_robot: per-knot kinematics of the walking planner on iCub ---------------------
 find_package(benchmark QUIET)
 if(benchmark_FOUND AND TARGET ocelot_robot)
-  get_filename_component(OCELOT_BENCH_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
   add_executable(bench_robot_kinematics robot_kinematics.cpp)
   target_link_libraries(bench_robot_kinematics PRIVATE ocelot_robot benchmark::benchmark)
   target_compile_definitions(bench_robot_kinematics PRIVATE
@@ -20,14 +21,12 @@ endif()
 
 # --- receding-horizon walk: wall time per MPC iteration and its split ---------------------
 if(TARGET ocelot_core)
-  get_filename_component(OCELOT_BENCH_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
   add_executable(bench_mpc_walking mpc_walking.cpp)
   target_link_libraries(bench_mpc_walking PRIVATE ocelot_core)
   target_compile_definitions(bench_mpc_walking PRIVATE OCELOT_SOURCE_DIR="${OCELOT_BENCH_SOURCE_ROOT}")
 endif()
 
 # --- MUMPS call counter (LD_PRELOAD): factorisations per Ipopt iteration ------------------
-get_filename_component(OCELOT_BENCH_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
 find_path(OCELOT_DMUMPS_C_INCLUDE dmumps_c.h)
 if(OCELOT_DMUMPS_C_INCLUDE)
   add_library(ocelot_mumps_counter MODULE mumps_counter.cpp)

@@ -163,21 +163,20 @@ void WalkingStepsHook::onIteration(MpcContext& ctx, const MpcIterationRecord& re
       }
     for (const Step& step : detector_->feed(t, samples_)) {
       (void)step;
-      if (!advance_on_plan_) moveReference(ctx);
+      if (!advance_on_plan_) moveReference();
     }
     fed_any_ = true;
     last_time_ = t;
   }
   if (advance_on_plan_ && pending_ <= 0.0 && plannedCentroidError(ctx) < plan_tolerance_)
-    moveReference(ctx);
+    moveReference();
   rampReference(ctx);
   ctx.publish("steps", stepsJson(detector_->steps()));
 }
 
-void WalkingStepsHook::moveReference(MpcContext& ctx) {
+void WalkingStepsHook::moveReference() {
   pending_ += advance_;
   ++reference_moves_;
-  if (advance_time_ <= 0.0) rampReference(ctx);
 }
 
 void WalkingStepsHook::rampReference(MpcContext& ctx) {
@@ -206,8 +205,7 @@ double WalkingStepsHook::plannedCentroidError(MpcContext& ctx) {
       ++count;
     }
   centroid /= std::max(count, 1);
-  std::vector<double> r = ctx.parameter(centroid_task_, "reference");
-  for (int a = 0; a < 3; ++a) r[a] += pending_ * direction_[a];
+  const std::vector<double> r = ctx.parameter(centroid_task_, "reference");
   // Planar: the centroid lies on the ground; the reference's height is not a target.
   return std::hypot(centroid.x() - r[0], centroid.y() - r[1]);
 }

@@ -35,12 +35,13 @@ class WalkingStepsHook final : public MpcHook {
 
  private:
   void resolve(MpcContext& ctx);
-  // Starts a move of the reference by `advance` (done at once without advance_time).
-  void moveReference(MpcContext& ctx);
-  // Moves the reference by its share of the pending move for the time since the last call.
+  // Starts a move of the reference by `advance`; rampReference carries it out.
+  void moveReference();
+  // Moves the reference by its share of the pending move for the time since the last
+  // call (all of it without advance_time).
   void rampReference(MpcContext& ctx);
   // Planar distance of the plan's contact-point centroid at the checked knot
-  // from the reference's target (where it ends once a pending move is complete).
+  // from the reference (checked only when no move is pending).
   double plannedCentroidError(MpcContext& ctx);
 
   std::string instance_;
