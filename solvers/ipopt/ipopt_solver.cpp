@@ -208,8 +208,13 @@ class NlpAdapter final : public Ipopt::TNLP {
  public:
   // Called before each solve, outside Ipopt's loop: binds the NLP and the
   // result whose vectors were sized by the caller.
+  // `carry_decrease` > 0 turns on the carried Hessian regularization (see
+  // carryRegularization).
   void bind(SparseNlp& nlp, const PrimalDual* start, bool warm_duals, bool exact_hessian,
-            const solvers::StopFlag& stop, SolveResult& result) {
+            double carry_decrease, const solvers::StopFlag& stop, SolveResult& result) {
+    carry_decrease_ = exact_hessian ? carry_decrease : 0.0;
+    carried_ = 0.0;
+    if (carry_decrease_ > 0.0) locateDiagonal(nlp.structure());
     nlp_ = &nlp;
     start_ = start;
     warm_duals_ = warm_duals;
@@ -227,7 +232,7 @@ class NlpAdapter final : public Ipopt::TNLP {
     n = s.num_variables;
     m = s.num_constraints;
     nnz_jac_g = static_cast<Index>(s.jac_rows.size());
-    nnz_h_lag = exact_hessian_ ? static_cast<Index>(s.hess_rows.size()) : 0;
+    nnz_h_lag = exact_hessian_ ? static_cast<Index>(s.hess_rows.size() + appendedDiagonal()) : 0;
     index_style = C_STYLE;
     return true;
   }
@@ -289,9 +294,18 @@ class NlpAdapter final : public Ipopt::TNLP {
       const NlpStructure& s = nlp_->structure();
       std::copy(s.hess_rows.begin(), s.hess_rows.end(), iRow);
       std::copy(s.hess_cols.begin(), s.hess_cols.end(), jCol);
+      const size_t nnz = s.hess_rows.size();
+      for (size_t k = 0; k < appendedDiagonal(); ++k)
+        iRow[nnz + k] = jCol[nnz + k] = appended_diagonal_[k];
       return true;
     }
-    return guard_(*nlp_, [&] { return nlp_->hessian(x, obj_factor, lambda, values); });
+    if (!guard_(*nlp_, [&] { return nlp_->hessian(x, obj_factor, lambda, values); })) return false;
+    std::fill_n(values + nlp_->structure().hess_rows.size(), appendedDiagonal(), 0.0);
+    // Restoration evaluates the Hessian with obj_factor 0 and has its own
+    // regularization: leave its matrix alone.
+    if (carried_ > 0.0 && obj_factor != 0.0)
+      for (const Index k : diagonal_entry_) values[k] += carried_;
+    return true;
   }
 
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
@@ -307,10 +321,12 @@ class NlpAdapter final : public Ipopt::TNLP {
     finalized_ = true;
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
-                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData* ip_data,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
+    if (carry_decrease_ > 0.0 && mode == Ipopt::RegularMode && ip_data)
+      carryRegularization(ip_data->info_regu_x());
     return !(guard_.threw() || stop_->requested());
   }
 
@@ -319,6 +335,42 @@ class NlpAdapter final : public Ipopt::TNLP {
   bool finalized() const { return finalized_; }
 
  private:
+  // Ipopt factorises each new KKT matrix first without a Hessian perturbation,
+  // and on a nonconvex problem the inertia is then usually wrong, so most
+  // iterations factorise twice. Carrying the perturbation that worked into the
+  // next Hessian (and decreasing it while no more is needed, as Ipopt decreases
+  // its own) makes that first factorisation the one that is kept. Only the step
+  // changes, never the gradient, so the solution is the same.
+  void carryRegularization(double ipopt_added) {
+    constexpr double kNegligible = 1e-20;  // Ipopt's min_hessian_perturbation
+    carried_ = ipopt_added > 0.0 ? carried_ + ipopt_added : carried_ * carry_decrease_;
+    if (carried_ < kNegligible) carried_ = 0.0;
+  }
+
+  // Positions of the diagonal entries in Ipopt's Hessian values: the NLP's own,
+  // and entries appended after them for the variables whose diagonal the NLP's
+  // pattern lacks. Rebuilt only when the NLP or its pattern changes.
+  void locateDiagonal(const NlpStructure& s) {
+    if (&s == indexed_structure_ && s.hess_rows.size() == indexed_nnz_ &&
+        diagonal_entry_.size() == static_cast<size_t>(s.num_variables))
+      return;
+    const Index n = s.num_variables;
+    const Index none = -1;
+    diagonal_entry_.assign(static_cast<size_t>(n), none);
+    for (size_t k = 0; k < s.hess_rows.size(); ++k)
+      if (s.hess_rows[k] == s.hess_cols[k] && diagonal_entry_[s.hess_rows[k]] == none)
+        diagonal_entry_[s.hess_rows[k]] = static_cast<Index>(k);
+    appended_diagonal_.clear();
+    for (Index i = 0; i < n; ++i)
+      if (diagonal_entry_[i] == none) {
+        diagonal_entry_[i] = static_cast<Index>(s.hess_rows.size() + appended_diagonal_.size());
+        appended_diagonal_.push_back(i);
+      }
+    indexed_structure_ = &s;
+    indexed_nnz_ = s.hess_rows.size();
+  }
+  size_t appendedDiagonal() const { return carry_decrease_ > 0.0 ? appended_diagonal_.size() : 0; }
+
   static void copyOrZero(const std::vector<double>& v, Index size, Number* out) {
     if (static_cast<Index>(v.size()) == size)
       std::copy_n(v.data(), size, out);
@@ -335,6 +387,11 @@ class NlpAdapter final : public Ipopt::TNLP {
   solvers::GuardedEvaluation guard_;
   int iterations_ = 0;
   bool finalized_ = false;
+  double carry_decrease_ = 0.0;  // 0: Ipopt's own regularization only
+  double carried_ = 0.0;         // added to the Hessian diagonal at the next evaluation
+  const NlpStructure* indexed_structure_ = nullptr;
+  size_t indexed_nnz_ = 0;
+  std::vector<Index> diagonal_entry_, appended_diagonal_;
 };
 
 // ---- status mapping -----------------------------------------------------------------
@@ -422,7 +479,11 @@ void setOrderingThreads(int threads) {
 
 class IpoptSolver final : public NlpSolver {
  public:
-  explicit IpoptSolver(const Params& params) : context_(params.context()) {
+  explicit IpoptSolver(const Params& params)
+      : context_(params.context()),
+        carry_decrease_(params.getBool("carry_regularization")
+                            ? params.getDouble("carry_regularization_decrease")
+                            : 0.0) {
     if (params.getBool("retain_memory")) retainAllocatorMemory();
     setOrderingThreads(params.getInt("ordering_threads"));
     app_ = new Ipopt::IpoptApplication();
@@ -483,7 +544,7 @@ class IpoptSolver final : public NlpSolver {
     result.solution.lambda.assign(m, 0.0);
     result.solution.z_lower.assign(n, 0.0);
     result.solution.z_upper.assign(n, 0.0);
-    adapter_->bind(nlp, start, warm, exact_hessian_, stop_, result);
+    adapter_->bind(nlp, start, warm, exact_hessian_, carry_decrease_, stop_, result);
 
     Ipopt::ApplicationReturnStatus status;
     try {
@@ -568,6 +629,7 @@ class IpoptSolver final : public NlpSolver {
   Ipopt::SmartPtr<NlpAdapter> adapter_;
   bool exact_hessian_ = true;
   bool allow_warm_start_ = true;
+  double carry_decrease_ = 0.0;
   Ipopt::OptionsList cold_options_, warm_options_;
   solvers::StopFlag stop_;
 };
@@ -590,6 +652,15 @@ Schema ipoptSchema() {
                 "one makes the ordering, and so the whole run, depend on thread timing. 0 leaves "
                 "SCOTCH_PTHREAD_NUMBER as the environment has it. Process-wide")
       .range(0, 256);
+  s.withDefault("carry_regularization", ParamType::Bool, "false",
+                "Carry Ipopt's Hessian perturbation from one iteration into the next Hessian, so "
+                "that a nonconvex problem is factorised about once per iteration instead of "
+                "twice (Ipopt 3.11 first tries every new matrix unperturbed). Changes the "
+                "steps, not the solution; exact Hessian only");
+  s.withDefault("carry_regularization_decrease", ParamType::Double, "0.333333",
+                "Factor applied to the carried perturbation after an iteration that needed no "
+                "more (Ipopt's own perturb_dec_fact is 1/3)")
+      .range(1e-3, 0.999);
   s.withDefault("options", ParamType::Map, "{}",
                 "Any Ipopt 3.11 option by name, e.g. {tol: 1e-6, max_iter: 500, mu_strategy: "
                 "adaptive}; each value is checked against the type and range Ipopt registered. "

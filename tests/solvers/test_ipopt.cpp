@@ -3,11 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "ocelot/error.hpp"
 #include "solver_fixture.hpp"
@@ -201,6 +207,114 @@ TEST_F(IpoptTest, OrderingThreadsSetScotchThreadCount) {
   EXPECT_STREQ(std::getenv("SCOTCH_PTHREAD_NUMBER"), "3");
   EXPECT_NE(configError("{ordering_threads: -1}").find("ordering_threads"), std::string::npos);
   makeSolver("ipopt");
+}
+
+// Extended Rosenbrock in `pairs` pairs (nonconvex away from its minimum, all
+// ones) plus `linear` variables y in [0, 1] that enter f only as sum y, so the
+// Hessian pattern has no diagonal entry for them. Solution x = 1, y = 0, f = 0.
+class RosenbrockWithLinearTail final : public SparseNlp {
+ public:
+  RosenbrockWithLinearTail(int pairs, int linear) : pairs_(pairs), linear_(linear) {
+    s_.num_variables = 2 * pairs + linear;
+    for (int p = 0; p < pairs; ++p)
+      for (const auto& [r, c] : {std::pair{0, 0}, {1, 0}, {1, 1}}) {
+        s_.hess_rows.push_back(2 * p + r);
+        s_.hess_cols.push_back(2 * p + c);
+      }
+  }
+  const NlpStructure& structure() const override { return s_; }
+  void bounds(double* xl, double* xu, double*, double*) const override {
+    for (int i = 0; i < s_.num_variables; ++i) {
+      xl[i] = i < 2 * pairs_ ? -kInfinity : 0.0;
+      xu[i] = i < 2 * pairs_ ? kInfinity : 1.0;
+    }
+  }
+  void initialGuess(double* x) const override {
+    for (int i = 0; i < s_.num_variables; ++i)
+      x[i] = i >= 2 * pairs_ ? 0.5 : i % 2 ? 2.0 : -0.5;  // d2f/da2 < 0
+  }
+  bool hasExactHessian() const override { return true; }
+  bool objective(const double* x, double& f) override {
+    f = 0.0;
+    for (int p = 0; p < pairs_; ++p) {
+      const double a = x[2 * p], b = x[2 * p + 1];
+      f += 100.0 * (b - a * a) * (b - a * a) + (1.0 - a) * (1.0 - a);
+    }
+    for (int j = 0; j < linear_; ++j) f += x[2 * pairs_ + j];
+    return true;
+  }
+  bool gradient(const double* x, double* g) override {
+    for (int p = 0; p < pairs_; ++p) {
+      const double a = x[2 * p], b = x[2 * p + 1];
+      g[2 * p] = -400.0 * a * (b - a * a) - 2.0 * (1.0 - a);
+      g[2 * p + 1] = 200.0 * (b - a * a);
+    }
+    for (int j = 0; j < linear_; ++j) g[2 * pairs_ + j] = 1.0;
+    return true;
+  }
+  bool constraints(const double*, double*) override { return true; }
+  bool jacobian(const double*, double*) override { return true; }
+  bool hessian(const double* x, double sigma, const double*, double* h) override {
+    for (int p = 0; p < pairs_; ++p) {
+      const double a = x[2 * p], b = x[2 * p + 1];
+      h[3 * p] = sigma * (1200.0 * a * a - 400.0 * b + 2.0);
+      h[3 * p + 1] = sigma * -400.0 * a;
+      h[3 * p + 2] = sigma * 200.0;
+    }
+    return true;
+  }
+  std::string variableName(int i) const override { return "x[" + std::to_string(i) + "]"; }
+  std::string constraintName(int j) const override { return "g[" + std::to_string(j) + "]"; }
+  const std::string& lastError() const override { return error_; }
+
+ private:
+  int pairs_, linear_;
+  NlpStructure s_;
+  std::string error_;
+};
+
+// Iterations whose step Ipopt perturbed itself (lg(rg) is not '-' in its log).
+int iterationsIpoptRegularized(const std::string& log_path) {
+  std::ifstream log(log_path);
+  std::string line;
+  int count = 0;
+  while (std::getline(log, line)) {
+    std::istringstream columns(line);
+    std::vector<std::string> c((std::istream_iterator<std::string>(columns)),
+                               std::istream_iterator<std::string>());
+    // iter objective inf_pr inf_du lg(mu) ||d|| lg(rg) alpha_du alpha_pr ls
+    const bool row = c.size() >= 10 && !c[0].empty() &&
+                     std::isdigit(static_cast<unsigned char>(c[0][0])) && c[1] != "iter";
+    if (row && c[6] != "-") ++count;
+  }
+  return count;
+}
+
+TEST_F(IpoptTest, CarriedRegularizationKeepsTheSolutionAndSparesIpoptsOwn) {
+  const std::string dir = ::testing::TempDir();
+  const auto run = [&](bool carry, int& regularized) {
+    const std::string log = dir + "/ocelot_carry_" + std::to_string(carry) + ".log";
+    auto solver = makeSolver(
+        "ipopt", std::string("{carry_regularization: ") + (carry ? "true" : "false") +
+                     ", options: {output_file: '" + log + "', file_print_level: 5, tol: 1e-10}}");
+    RosenbrockWithLinearTail nlp(10, 3);
+    const SolveResult r = solver->solve(nlp, nullptr);
+    regularized = iterationsIpoptRegularized(log);
+    std::cout << describe(carry ? "carried" : "Ipopt only", r) << ", " << regularized
+              << " iterations with Ipopt's own perturbation\n";
+    return r;
+  };
+  int plain_regularized = 0, carried_regularized = 0;
+  const SolveResult plain = run(false, plain_regularized);
+  const SolveResult carried = run(true, carried_regularized);
+  for (const SolveResult* r : {&plain, &carried}) {
+    ASSERT_EQ(r->status, SolveStatus::Success) << r->message;
+    EXPECT_NEAR(r->objective, 0.0, 1e-7);  // bounds are relaxed by 1e-8
+    for (int i = 0; i < 20; ++i) EXPECT_NEAR(r->solution.x[i], 1.0, 1e-5) << i;
+    for (int i = 20; i < 23; ++i) EXPECT_NEAR(r->solution.x[i], 0.0, 1e-6) << i;
+  }
+  ASSERT_GE(plain_regularized, 3) << "the problem must make Ipopt perturb its Hessian";
+  EXPECT_LT(carried_regularized, plain_regularized);
 }
 
 TEST_F(IpoptTest, WarmStartOfWrongSizeIsRefused) {
