@@ -481,9 +481,8 @@ class IpoptSolver final : public NlpSolver {
  public:
   explicit IpoptSolver(const Params& params)
       : context_(params.context()),
-        carry_decrease_(params.getBool("carry_regularization")
-                            ? params.getDouble("carry_regularization_decrease")
-                            : 0.0) {
+        carry_(params.getString("carry_regularization")),
+        carry_decrease_(params.getDouble("carry_regularization_decrease")) {
     if (params.getBool("retain_memory")) retainAllocatorMemory();
     setOrderingThreads(params.getInt("ordering_threads"));
     app_ = new Ipopt::IpoptApplication();
@@ -544,7 +543,8 @@ class IpoptSolver final : public NlpSolver {
     result.solution.lambda.assign(m, 0.0);
     result.solution.z_lower.assign(n, 0.0);
     result.solution.z_upper.assign(n, 0.0);
-    adapter_->bind(nlp, start, warm, exact_hessian_, carry_decrease_, stop_, result);
+    const bool carry = carry_ == "always" || (carry_ == "warm_starts" && warm);
+    adapter_->bind(nlp, start, warm, exact_hessian_, carry ? carry_decrease_ : 0.0, stop_, result);
 
     Ipopt::ApplicationReturnStatus status;
     try {
@@ -629,6 +629,7 @@ class IpoptSolver final : public NlpSolver {
   Ipopt::SmartPtr<NlpAdapter> adapter_;
   bool exact_hessian_ = true;
   bool allow_warm_start_ = true;
+  std::string carry_;  // carry_regularization: off, warm_starts or always
   double carry_decrease_ = 0.0;
   Ipopt::OptionsList cold_options_, warm_options_;
   solvers::StopFlag stop_;
@@ -652,11 +653,13 @@ Schema ipoptSchema() {
                 "one makes the ordering, and so the whole run, depend on thread timing. 0 leaves "
                 "SCOTCH_PTHREAD_NUMBER as the environment has it. Process-wide")
       .range(0, 256);
-  s.withDefault("carry_regularization", ParamType::Bool, "false",
+  s.withDefault("carry_regularization", ParamType::String, "off",
                 "Carry Ipopt's Hessian perturbation from one iteration into the next Hessian, so "
                 "that a nonconvex problem is factorised about once per iteration instead of "
-                "twice (Ipopt 3.11 first tries every new matrix unperturbed). Changes the "
-                "steps, not the solution; exact Hessian only");
+                "twice (Ipopt 3.11 first tries every new matrix unperturbed): off, warm_starts "
+                "(solves started from multipliers, e.g. receding-horizon iterations) or always. "
+                "Changes the steps, not the solution; exact Hessian only")
+      .choices({"off", "warm_starts", "always"});
   s.withDefault("carry_regularization_decrease", ParamType::Double, "0.333333",
                 "Factor applied to the carried perturbation after an iteration that needed no "
                 "more (Ipopt's own perturb_dec_fact is 1/3)")

@@ -291,30 +291,42 @@ int iterationsIpoptRegularized(const std::string& log_path) {
 }
 
 TEST_F(IpoptTest, CarriedRegularizationKeepsTheSolutionAndSparesIpoptsOwn) {
-  const std::string dir = ::testing::TempDir();
-  const auto run = [&](bool carry, int& regularized) {
-    const std::string log = dir + "/ocelot_carry_" + std::to_string(carry) + ".log";
-    auto solver = makeSolver(
-        "ipopt", std::string("{carry_regularization: ") + (carry ? "true" : "false") +
-                     ", options: {output_file: '" + log + "', file_print_level: 5, tol: 1e-10}}");
+  // Returns the solve and the iterations Ipopt perturbed itself; `warm` solves
+  // again from the first solve's primal-dual point.
+  const auto run = [](const std::string& carry, bool warm, int& regularized) {
+    const std::string log =
+        ::testing::TempDir() + "/ocelot_carry_" + carry + (warm ? "_warm" : "") + ".log";
+    auto solver =
+        makeSolver("ipopt", "{carry_regularization: " + carry + ", options: {output_file: '" + log +
+                                "', file_print_level: 5, tol: 1e-10}}");
     RosenbrockWithLinearTail nlp(10, 3);
-    const SolveResult r = solver->solve(nlp, nullptr);
+    SolveResult r = solver->solve(nlp, nullptr);
+    if (warm) {
+      PrimalDual start = r.solution;
+      for (int i = 0; i < 20; i += 2) start.x[i] = -0.5;  // back into negative curvature
+      r = solver->solve(nlp, &start);
+    }
     regularized = iterationsIpoptRegularized(log);
-    std::cout << describe(carry ? "carried" : "Ipopt only", r) << ", " << regularized
+    std::cout << describe(carry + (warm ? ", warm" : ""), r) << ", " << regularized
               << " iterations with Ipopt's own perturbation\n";
     return r;
   };
-  int plain_regularized = 0, carried_regularized = 0;
-  const SolveResult plain = run(false, plain_regularized);
-  const SolveResult carried = run(true, carried_regularized);
-  for (const SolveResult* r : {&plain, &carried}) {
-    ASSERT_EQ(r->status, SolveStatus::Success) << r->message;
-    EXPECT_NEAR(r->objective, 0.0, 1e-7);  // bounds are relaxed by 1e-8
-    for (int i = 0; i < 20; ++i) EXPECT_NEAR(r->solution.x[i], 1.0, 1e-5) << i;
-    for (int i = 20; i < 23; ++i) EXPECT_NEAR(r->solution.x[i], 0.0, 1e-6) << i;
+  int plain = 0, always = 0, cold_with_warm_only = 0, warm_plain = 0, warm_carried = 0;
+  std::vector<SolveResult> results = {run("off", false, plain), run("always", false, always),
+                                      run("warm_starts", false, cold_with_warm_only),
+                                      run("off", true, warm_plain),
+                                      run("warm_starts", true, warm_carried)};
+  for (const SolveResult& r : results) {
+    ASSERT_EQ(r.status, SolveStatus::Success) << r.message;
+    EXPECT_NEAR(r.objective, 0.0, 1e-7);  // bounds are relaxed by 1e-8
+    for (int i = 0; i < 20; ++i) EXPECT_NEAR(r.solution.x[i], 1.0, 1e-5) << i;
+    for (int i = 20; i < 23; ++i) EXPECT_NEAR(r.solution.x[i], 0.0, 1e-6) << i;
   }
-  ASSERT_GE(plain_regularized, 3) << "the problem must make Ipopt perturb its Hessian";
-  EXPECT_LT(carried_regularized, plain_regularized);
+  ASSERT_GE(plain, 3) << "the problem must make Ipopt perturb its Hessian";
+  EXPECT_LT(always, plain);
+  EXPECT_EQ(cold_with_warm_only, plain) << "warm_starts must leave a cold solve alone";
+  ASSERT_GE(warm_plain, 3) << "the warm start must make Ipopt perturb its Hessian";
+  EXPECT_LT(warm_carried, warm_plain);
 }
 
 TEST_F(IpoptTest, WarmStartOfWrongSizeIsRefused) {
