@@ -93,8 +93,14 @@ solver:
             mumps_scaling: 0, mumps_pivot_order: 3}
   # Receding-horizon iterations: two acceptable iterates in a row end a solve,
   # and a solve is bounded; the driver then runs the fallback plan and resumes
-  # the search from the stopped iterate (mpc.resume_unconverged).
-  warm_start_options: {acceptable_iter: 2, max_iter: 150}
+  # the search from the stopped iterate (mpc.resume_unconverged). A barrier
+  # floor keeps warm starts off their bounds (the adaptive barrier otherwise
+  # drops to the start's tiny complementarity and takes short steps), and the
+  # carried Hessian perturbation spares Ipopt's unperturbed trial factorisation:
+  # 10 s walk, median MPC iteration 4.66 -> 2.77 s, median warm-start Ipopt
+  # iterations 58 -> 44 (docs/walking.md).
+  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-5}
+  carry_regularization: warm_starts
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the
 # next. The step state machine moves the centroid reference 10 cm each time the
