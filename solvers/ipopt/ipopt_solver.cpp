@@ -349,11 +349,8 @@ class NlpAdapter final : public Ipopt::TNLP {
 
   // Positions of the diagonal entries in Ipopt's Hessian values: the NLP's own,
   // and entries appended after them for the variables whose diagonal the NLP's
-  // pattern lacks. Rebuilt only when the NLP or its pattern changes.
+  // pattern lacks. Rebuilt at each solve (O(nnz), into the same buffers).
   void locateDiagonal(const NlpStructure& s) {
-    if (&s == indexed_structure_ && s.hess_rows.size() == indexed_nnz_ &&
-        diagonal_entry_.size() == static_cast<size_t>(s.num_variables))
-      return;
     const Index n = s.num_variables;
     const Index none = -1;
     diagonal_entry_.assign(static_cast<size_t>(n), none);
@@ -366,8 +363,6 @@ class NlpAdapter final : public Ipopt::TNLP {
         diagonal_entry_[i] = static_cast<Index>(s.hess_rows.size() + appended_diagonal_.size());
         appended_diagonal_.push_back(i);
       }
-    indexed_structure_ = &s;
-    indexed_nnz_ = s.hess_rows.size();
   }
   size_t appendedDiagonal() const { return carry_decrease_ > 0.0 ? appended_diagonal_.size() : 0; }
 
@@ -389,8 +384,6 @@ class NlpAdapter final : public Ipopt::TNLP {
   bool finalized_ = false;
   double carry_decrease_ = 0.0;  // 0: Ipopt's own regularization only
   double carried_ = 0.0;         // added to the Hessian diagonal at the next evaluation
-  const NlpStructure* indexed_structure_ = nullptr;
-  size_t indexed_nnz_ = 0;
   std::vector<Index> diagonal_entry_, appended_diagonal_;
 };
 
