@@ -92,7 +92,12 @@ solver:
             # the time per iteration. SCOTCH orders the KKT matrix for a 3-4x
             # faster factorisation than the automatic choice (AMF); the plugin's
             # ordering_threads: 1 keeps it reproducible.
-            mumps_scaling: 0, mumps_pivot_order: 3}
+            mumps_scaling: 0, mumps_pivot_order: 3,
+            # The first horizon needs Hessian perturbations up to 1e11 for a while;
+            # Ipopt shrinks them by perturb_dec_fact per iteration, and 0.1 instead
+            # of 1/3 shortens the tail of tiny steps (iCub: 399 -> 374 iterations;
+            # lynx: 492 -> 271). Warm starts keep 1/3 (below).
+            perturb_dec_fact: 0.1}
   # Receding-horizon iterations: two acceptable iterates in a row end a solve,
   # and a solve is bounded; the driver then runs the fallback plan and resumes
   # the search from the stopped iterate (mpc.resume_unconverged). A barrier
@@ -102,7 +107,7 @@ solver:
   # iterations 61 -> 42. carry_regularization: warm_starts, as lynx has, made
   # iCub's iterations cheaper but more of them, and the fourth step was still in
   # the air at 10 s (docs/walking.md).
-  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-5}
+  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-5, perturb_dec_fact: 0.333333}
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the
 # next. The step state machine moves the centroid reference 10 cm each time the

@@ -90,7 +90,12 @@ solver:
             # the time per iteration. SCOTCH orders the KKT matrix for a 3-4x
             # faster factorisation than the automatic choice (AMF); the plugin's
             # ordering_threads: 1 keeps it reproducible.
-            mumps_scaling: 0, mumps_pivot_order: 3}
+            mumps_scaling: 0, mumps_pivot_order: 3,
+            # The first horizon needs Hessian perturbations up to 1e11 for a while;
+            # Ipopt shrinks them by perturb_dec_fact per iteration, and 0.1 instead
+            # of 1/3 shortens the tail of tiny steps (lynx: 492 -> 271 iterations,
+            # 52 -> 31 s). Warm starts keep 1/3 (below).
+            perturb_dec_fact: 0.1}
   # Receding-horizon iterations: two acceptable iterates in a row end a solve,
   # and a solve is bounded; the driver then runs the fallback plan and resumes
   # the search from the stopped iterate (mpc.resume_unconverged). A barrier
@@ -99,7 +104,7 @@ solver:
   # carried Hessian perturbation spares Ipopt's unperturbed trial factorisation:
   # 10 s walk, median MPC iteration 4.66 -> 2.77 s, median warm-start Ipopt
   # iterations 58 -> 44 (docs/walking.md).
-  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-5}
+  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-5, perturb_dec_fact: 0.333333}
   carry_regularization: warm_starts
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the
