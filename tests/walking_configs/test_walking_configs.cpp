@@ -2,6 +2,7 @@
 // checker, plugin by plugin and as an assembled NLP.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cstdlib>
 #include <filesystem>
 
@@ -50,7 +51,45 @@ void checkConfig(const std::string& path, const std::vector<std::string>& sets) 
   EXPECT_TRUE(n.passed) << n.summary();
 }
 
+// Smallest over largest singular value of the equality rows' Jacobian at the
+// initial guess (the standing robot).
+double equalityConditioning(const std::vector<std::string>& sets) {
+  ocelot::Setup s = load(std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml", sets);
+  auto nlp = s.transcription->transcribe(s.problem);
+  const NlpStructure& st = nlp->structure();
+  std::vector<double> x(st.num_variables), xl(st.num_variables), xu(st.num_variables);
+  std::vector<double> gl(st.num_constraints), gu(st.num_constraints);
+  nlp->initialGuess(x.data());
+  nlp->bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  std::vector<double> values(st.jac_rows.size());
+  EXPECT_TRUE(nlp->jacobian(x.data(), values.data()));
+  std::vector<int> equality_row(st.num_constraints, -1);
+  int m = 0;
+  for (int j = 0; j < st.num_constraints; ++j)
+    if (gl[j] == gu[j]) equality_row[j] = m++;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, st.num_variables);
+  for (size_t e = 0; e < values.size(); ++e)
+    if (equality_row[st.jac_rows[e]] >= 0)
+      J(equality_row[st.jac_rows[e]], st.jac_cols[e]) += values[e];
+  const Eigen::VectorXd sigma = Eigen::BDCSVD<Eigen::MatrixXd>(J).singularValues();
+  return sigma[sigma.size() - 1] / sigma[0];
+}
+
 }  // namespace
+
+// A flat foot's 4 points have 8 planar rows on its 3 planar degrees of freedom. With
+// the paper's gated control p' = g u_p they are told apart only through the gate
+// g = eps in stance; bounded_velocity writes p' = u_p, whose rows stay independent.
+TEST(WalkingConfigs, BoundedVelocityKeepsTheStandingFeetsDefectsIndependent) {
+  const double gated =
+      equalityConditioning({"horizon.intervals=2", "dynamics.1.planar_velocity=gated_control"});
+  const double bounded =
+      equalityConditioning({"horizon.intervals=2", "dynamics.1.planar_velocity=bounded_velocity"});
+  std::cout << "equality Jacobian sigma_min / sigma_max: gated_control " << gated
+            << ", bounded_velocity " << bounded << "\n";
+  EXPECT_LT(gated, 1e-5);
+  EXPECT_GT(bounded, 100.0 * gated);
+}
 
 TEST(WalkingConfigs, LynxHasThePapersSize) {
   ocelot::Setup s = load(std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml", {});

@@ -175,6 +175,67 @@ TEST(ContactPoints, PlanarGateFloorLetsAContactSlideAtMostEpsTimesTheControl) {
   }
 }
 
+// planar_velocity: bounded_velocity: p' = R u_p, and the rows g M_t -+ u_p,t >= 0 with
+// g = tanh(k_t h) + eps: the same velocities as the gated control allows.
+TEST(ContactPoints, BoundedVelocityMovesAtTheControlWithinTheGatedBounds) {
+  const double eps = 1e-3, M_t1 = 2.0, M_t2 = 1.5;
+  ocelot::Setup s = buildProblem(
+      "dynamics: [{plugin: contact_points, planar_gate_floor: 0.001, M_V: [2, 1.5, 5], "
+      "planar_velocity: bounded_velocity}]\n");
+  const FoundFunction bound = findFunction(*s.problem, "planar_velocity_bound left_0");
+  ASSERT_NE(bound.constraint, nullptr);
+  const auto& t = bound.constraint->term;
+  auto inside = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& up) {
+    const auto rows = evaluate(*bound.bound.function, {p[0], p[1], p[2], up[0], up[1], up[2]});
+    for (size_t i = 0; i < rows.size(); ++i)
+      if (rows[i] < t.lower[i] || rows[i] > t.upper[i]) return false;
+    return true;
+  };
+  const Eigen::Vector3d uf(1, -2, 3);
+  for (double h : {0.0, 0.001, 0.05}) {
+    SCOPED_TRACE("h = " + std::to_string(h));
+    const Eigen::Vector3d p(0.2, 0.1, h), up(0.3, -0.2, 0.5);
+    const auto v = pointRate(s, p, uf, up);
+    for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(v[3 + a], up[a]);
+    const double g = std::tanh(kKt * h) + eps;
+    for (double sign : {1.0, -1.0}) {
+      EXPECT_TRUE(inside(p, {sign * 0.999 * g * M_t1, 0, 4.9}));
+      EXPECT_FALSE(inside(p, {sign * 1.001 * g * M_t1, 0, 0}));
+      EXPECT_TRUE(inside(p, {0, sign * 0.999 * g * M_t2, -4.9}));
+      EXPECT_FALSE(inside(p, {0, sign * 1.001 * g * M_t2, 0}));
+    }
+  }
+  // The gated control's model has no such rows.
+  ocelot::Setup gated =
+      buildProblem("dynamics: [{plugin: contact_points, planar_gate_floor: 0.001}]\n");
+  EXPECT_THROW(findFunction(*gated.problem, "planar_velocity_bound left_0"), std::exception);
+
+  const uint64_t seed = testSeed();
+  for (const char* resources :
+       {"", "resources: [{plugin: slope, name: surface, angle: 0.2, height: -0.1}]\n"}) {
+    ocelot::Setup sl = buildProblem(std::string(resources) +
+                                    "dynamics: [{plugin: contact_points, planar_gate_floor: "
+                                    "0.001, planar_velocity: bounded_velocity}]\n");
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.1, 0.0, 0.002), Eigen::Vector3d(0, 0, 0.05)})
+      for (const std::string name : {"point_dynamics left_0", "planar_velocity_bound left_0"}) {
+        const FoundFunction fn = findFunction(*sl.problem, name);
+        const std::vector<double> z = fn.dynamics
+                                          ? cat(p, {5, -3, 20}, {0.5, -0.4, 0.3})
+                                          : std::vector<double>{p[0], p[1], p[2], 0.5, -0.4, 0.3};
+        const CheckReport rep = check(fn.bound, z, seed, 1e-2, name + " " + resources);
+        EXPECT_TRUE(rep.passed) << rep.summary();
+      }
+  }
+  expectErrorContaining(
+      [] {
+        buildProblem("dynamics: [{plugin: contact_points, planar_velocity: bounded_velocity}]\n");
+      },
+      {"planar_velocity", "planar_gate_floor > 0"});
+  expectErrorContaining(
+      [] { buildProblem("dynamics: [{plugin: contact_points, planar_velocity: bounded}]\n"); },
+      {"planar_velocity", "bounded_velocity"});
+}
+
 // At knot 0 the height row of each point reads only the fixed initial position:
 // multiple_shooting keeps it without bounds (it would be active together with
 // the initial-state row of the same variable), and the other rows of the term,

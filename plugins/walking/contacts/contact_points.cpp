@@ -6,6 +6,10 @@
 // eps (planar_gate_floor, default 0 as in the paper) keeps the planar defects of a
 // flat foot's points independent in stance: with g = 0 its 8 planar rows act on 3
 // planar degrees of freedom and their multipliers diverge (docs/walking.md).
+// planar_velocity: bounded_velocity writes the same velocity set without the gate in
+// the defects: p' = R u_p and -g M_V <= u_p,t <= g M_V. Then a flat foot's planar
+// defects have unit coefficients on u_p (independent rows), and the bound rows are
+// inactive while the foot stands still.
 // and the constraints, with delta = sech(k_h h(p)), f_n = n^T f, u_n = n^T u_f:
 //   u_n + K_f (1 - delta) f_n + delta M_fn >= 0     (eq. 7, lower)
 //   u_n + K_f (1 - delta) f_n - delta M_fn <= 0     (eq. 7, upper)
@@ -85,6 +89,7 @@ T row(const S* R, int r, const T* v) {
 
 struct Settings {
   double friction, k_h, k_t, K_f, gate_floor;
+  bool bounded_velocity = false;  // planar_velocity: bounded_velocity
   std::vector<double> M_f, M_V;
 };
 
@@ -97,6 +102,12 @@ class ContactPoints final : public ProblemComponent {
     s_.k_t = p.getDouble("k_t");
     s_.K_f = p.getDouble("K_f");
     s_.gate_floor = p.getDouble("planar_gate_floor");
+    s_.bounded_velocity = p.getString("planar_velocity") == "bounded_velocity";
+    if (s_.bounded_velocity && s_.gate_floor <= 0.0)
+      p.fail("planar_velocity",
+             "bounded_velocity needs planar_gate_floor > 0: with a zero floor the bounds "
+             "-g M_V <= u_p,t <= g M_V close on a point in contact and leave no interior "
+             "(planar_gate_floor: 1.0e-3 is a usual value)");
     s_.M_f = p.getDoubles("M_f");
     s_.M_V = p.getDoubles("M_V");
     resolveSurface(ctx, p);
@@ -157,6 +168,8 @@ class ContactPoints final : public ProblemComponent {
     const Geometry g = geometry_;
     const double k_t = s_.k_t, k_h = s_.k_h, K_f = s_.K_f, M_n = s_.M_f[2];
     const double gate_floor = s_.gate_floor;
+    const bool bounded = s_.bounded_velocity;
+    const double M_t1 = s_.M_V[0], M_t2 = s_.M_V[1];
     const double mu2 = s_.friction * s_.friction;
     for (size_t k = 0; k < points_.size(); ++k) {
       const PointRef& r = points_[k];
@@ -167,23 +180,27 @@ class ContactPoints final : public ProblemComponent {
         z_con[i] = f0_[k][i];
       }
       // Inputs: p (3), u_f (3), u_p (3). Outputs: f' (3), p' (3).
-      auto dyn =
-          makeAutoDiffFunction("point_dynamics " + r.label,
-                               {{r.position, 3}, {r.force_control, 3}, {r.velocity_control, 3}}, 6,
-                               [g, k_t, gate_floor](const auto* z, const KnotContext&, auto* out) {
-                                 using T = std::decay_t<decltype(*z)>;
-                                 const T* p = z;
-                                 const T* uf = z + 3;
-                                 const T* up = z + 6;
-                                 const T gate = ad::tanh(k_t * g.height(p)) + gate_floor;
-                                 const T v[3] = {gate * up[0], gate * up[1], up[2]};
-                                 for (int i = 0; i < 3; ++i) out[i] = uf[i];
-                                 g.withFrame(p, [&](const auto* R) {
-                                   for (int i = 0; i < 3; ++i) out[3 + i] = row(R, i, v);
-                                 });
-                               },
-                               {r.label + "_fx'", r.label + "_fy'", r.label + "_fz'",
-                                r.label + "_px'", r.label + "_py'", r.label + "_pz'"});
+      auto dyn = makeAutoDiffFunction(
+          "point_dynamics " + r.label,
+          {{r.position, 3}, {r.force_control, 3}, {r.velocity_control, 3}}, 6,
+          [g, k_t, gate_floor, bounded](const auto* z, const KnotContext&, auto* out) {
+            using T = std::decay_t<decltype(*z)>;
+            const T* p = z;
+            const T* uf = z + 3;
+            const T* up = z + 6;
+            T v[3] = {up[0], up[1], up[2]};
+            if (!bounded) {
+              const T gate = ad::tanh(k_t * g.height(p)) + gate_floor;
+              v[0] = gate * up[0];
+              v[1] = gate * up[1];
+            }
+            for (int i = 0; i < 3; ++i) out[i] = uf[i];
+            g.withFrame(p, [&](const auto* R) {
+              for (int i = 0; i < 3; ++i) out[3 + i] = row(R, i, v);
+            });
+          },
+          {r.label + "_fx'", r.label + "_fy'", r.label + "_fz'", r.label + "_px'", r.label + "_py'",
+           r.label + "_pz'"});
       dynamics_.push_back({prewarmed(dyn, z_dyn), {r.force, r.position}});
 
       // Inputs: f (3), p (3), u_f (3).
@@ -216,6 +233,30 @@ class ContactPoints final : public ProblemComponent {
       t.lower = {0.0, -kInf, 0.0, 0.0, 0.0};
       t.upper = {kInf, 0.0, kInf, kInf, kInf};
       constraints_.push_back(t);
+      if (!bounded) continue;
+
+      // Inputs: p (3), u_p (3). g M_t -+ u_p,t >= 0 for both tangents.
+      std::vector<double> z_bound(6, 0.0);
+      for (int i = 0; i < 3; ++i) z_bound[i] = p0_[k][i];
+      auto bound = makeAutoDiffFunction(
+          "planar_velocity_bound " + r.label, {{r.position, 3}, {r.velocity_control, 3}}, 4,
+          [g, k_t, gate_floor, M_t1, M_t2](const auto* z, const KnotContext&, auto* out) {
+            using T = std::decay_t<decltype(*z)>;
+            const T gate = ad::tanh(k_t * g.height(z)) + gate_floor;
+            const T* up = z + 3;
+            const T bound_t1 = M_t1 * gate, bound_t2 = M_t2 * gate;
+            out[0] = bound_t1 - up[0];
+            out[1] = bound_t1 + up[0];
+            out[2] = bound_t2 - up[1];
+            out[3] = bound_t2 + up[1];
+          },
+          {r.label + " planar_velocity_t1_upper", r.label + " planar_velocity_t1_lower",
+           r.label + " planar_velocity_t2_upper", r.label + " planar_velocity_t2_lower"});
+      ConstraintTerm b;
+      b.function = prewarmed(bound, z_bound);
+      b.lower = {0.0, 0.0, 0.0, 0.0};
+      b.upper = {kInf, kInf, kInf, kInf};
+      constraints_.push_back(b);
     }
   }
 

@@ -84,6 +84,15 @@ Schema contactPointsSchema() {
                    "(1e-3) keeps the planar rows of a flat foot's points linearly independent "
                    "in stance, which bounds their multipliers in warm-started solves")
       .range(0.0, 1.0)
+      .withDefault("planar_velocity", ParamType::String, "gated_control",
+                   "how the gate g = tanh(k_t h) + eps acts on a point's planar velocity. "
+                   "gated_control (the paper): p' = R diag(g, g, 1) u_p with u_p bounded by M_V. "
+                   "bounded_velocity: p' = R u_p (u_p is the velocity in plane coordinates) and "
+                   "the rows -g M_V <= u_p,t <= g M_V per tangent t. Both allow the same "
+                   "velocities; bounded_velocity's defects stay linearly independent for a flat "
+                   "foot in stance, where its bound rows are inactive (needs eps > 0). Tasks on "
+                   "u_p then act on the velocity itself")
+      .choices({"gated_control", "bounded_velocity"})
       .withDefault("K_f", ParamType::Double, "200",
                    "dissipation rate of the normal force away from the surface, u_n = -K_f f_n "
                    "[1/s]")
