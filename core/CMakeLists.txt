@@ -10,6 +10,7 @@ add_library(ocelot_core SHARED
   src/config.cpp
   src/composite_dynamics.cpp
   src/derivative_check.cpp
+  src/conditioning.cpp
   src/mpc.cpp
   src/output.cpp
   src/solver.cpp

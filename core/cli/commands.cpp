@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "ocelot/conditioning.hpp"
 #include "ocelot/config.hpp"
 #include "ocelot/derivative_check.hpp"
 #include "ocelot/error.hpp"
@@ -33,7 +34,8 @@ struct Options {
   std::string config;
   std::string output;
   std::vector<std::string> sets;
-  bool json = false, markdown = false, help = false, quiet = false, single_horizon = false;
+  bool json = false, markdown = false, help = false, quiet = false, single_horizon = false,
+       conditioning = false;
   uint64_t seed = 42;
 };
 
@@ -70,8 +72,19 @@ Options parse(const std::vector<std::string>& args, const std::vector<std::strin
       o.quiet = true;
     } else if (a == "--single-horizon") {
       o.single_horizon = true;
+    } else if (a == "--conditioning") {
+      o.conditioning = true;
     } else if (a == "--seed") {
-      o.seed = std::stoull(value());
+      const std::string v = value();
+      size_t used = 0;
+      try {
+        o.seed = std::stoull(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != v.size() || v[0] == '-')
+        throw ConfigError(std::string(command) + ": --seed needs a non-negative integer, not '" +
+                          v + "'");
     } else if (wants_config && o.config.empty()) {
       o.config = a;
     } else {
@@ -270,14 +283,20 @@ int cmdValidate(const std::vector<std::string>& args) {
 
 int cmdCheck(const std::vector<std::string>& args) {
   try {
-    Options o = parse(args, {"--set", "--seed", "--help"}, true, "check");
+    Options o = parse(args, {"--set", "--seed", "--conditioning", "--help"}, true, "check");
     if (o.help) {
-      std::cout << "usage: ocelot check CONFIG [--seed N] [--set a.b.c=VALUE]...\n\n"
-                   "Compares the Jacobian and Lagrangian-Hessian blocks of every plugin in the\n"
-                   "config (and the integrator's defect) with central finite differences at\n"
-                   "seeded random points near the initial guess, checks that no nonzero falls\n"
-                   "outside the declared sparsity, and reports the worst entry by plugin, row\n"
-                   "and variable. Exits 1 when a check fails.\n";
+      std::cout
+          << "usage: ocelot check CONFIG [--seed N] [--conditioning] [--set a.b.c=VALUE]...\n\n"
+             "Compares the Jacobian and Lagrangian-Hessian blocks of every plugin in the\n"
+             "config (and the integrator's defect) with central finite differences at\n"
+             "seeded random points near the initial guess, checks that no nonzero falls\n"
+             "outside the declared sparsity, and reports the worst entry by plugin, row\n"
+             "and variable. Exits 1 when a check fails.\n\n"
+             "--conditioning: also reports the five weakest combinations of the NLP's\n"
+             "equality rows at the initial guess (the smallest singular values of their\n"
+             "Jacobian over the variables bounds leave free) and names the rows in each.\n"
+             "Nearly dependent rows make the solver's multipliers and Hessian\n"
+             "regularization large.\n";
       return 0;
     }
     Config c = loadWithOverrides(o);
@@ -290,6 +309,14 @@ int cmdCheck(const std::vector<std::string>& args) {
     std::cout << "derivative check, seed " << opt.seed << "\n";
     CheckReport r = checkProblem(*s.problem, opt);
     std::cout << r.summary() << "\n";
+    if (o.conditioning) {
+      auto nlp = s.transcription->transcribe(s.problem);
+      std::vector<double> x(nlp->structure().num_variables);
+      nlp->initialGuess(x.data());
+      ConditioningOptions copt;
+      copt.seed = o.seed;
+      std::cout << "at the initial guess, " << equalityConditioning(*nlp, x, copt).summary(*nlp);
+    }
     return r.passed ? 0 : 1;
   } catch (const std::exception& e) {
     return reportError(e);

@@ -128,6 +128,23 @@ TEST(Cli, CheckPassesOnAnExample) {
   EXPECT_NE(r.out.find("PASSED"), std::string::npos) << r.out;
 }
 
+TEST(Cli, CheckConditioningNamesTheWeakestEqualityRows) {
+  Result r = run("check " + example("goddard.yaml") + " --set horizon.intervals=10 --conditioning");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("at the initial guess, equality Jacobian: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  5. "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("integrator defect, interval "), std::string::npos) << r.out;
+  Result plain = run("check " + example("goddard.yaml") + " --set horizon.intervals=10");
+  EXPECT_EQ(plain.out.find("equality Jacobian"), std::string::npos) << plain.out;
+  for (const char* seed : {"abc", "-3", "5x"}) {
+    Result bad = run("check " + example("goddard.yaml") + " --seed " + seed);
+    EXPECT_NE(bad.code, 0) << seed;
+    EXPECT_NE(bad.out.find("--seed needs a non-negative integer, not '" + std::string(seed) + "'"),
+              std::string::npos)
+        << bad.out;
+  }
+}
+
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>

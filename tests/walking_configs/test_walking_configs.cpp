@@ -2,10 +2,10 @@
 // checker, plugin by plugin and as an assembled NLP.
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
 #include <cstdlib>
 #include <filesystem>
 
+#include "ocelot/conditioning.hpp"
 #include "ocelot/config.hpp"
 #include "ocelot/derivative_check.hpp"
 
@@ -51,28 +51,21 @@ void checkConfig(const std::string& path, const std::vector<std::string>& sets) 
   EXPECT_TRUE(n.passed) << n.summary();
 }
 
-// Smallest over largest singular value of the equality rows' Jacobian at the
-// initial guess (the standing robot).
-double equalityConditioning(const std::vector<std::string>& sets) {
+// The weakest combination of the equality rows at the initial guess (the standing
+// robot), and the name of its heaviest row.
+struct Weakest {
+  double ratio;  // its singular value over the largest
+  std::string heaviest_row;
+};
+Weakest weakestEqualityCombination(const std::vector<std::string>& sets) {
   ocelot::Setup s = load(std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml", sets);
   auto nlp = s.transcription->transcribe(s.problem);
-  const NlpStructure& st = nlp->structure();
-  std::vector<double> x(st.num_variables), xl(st.num_variables), xu(st.num_variables);
-  std::vector<double> gl(st.num_constraints), gu(st.num_constraints);
+  std::vector<double> x(nlp->structure().num_variables);
   nlp->initialGuess(x.data());
-  nlp->bounds(xl.data(), xu.data(), gl.data(), gu.data());
-  std::vector<double> values(st.jac_rows.size());
-  EXPECT_TRUE(nlp->jacobian(x.data(), values.data()));
-  std::vector<int> equality_row(st.num_constraints, -1);
-  int m = 0;
-  for (int j = 0; j < st.num_constraints; ++j)
-    if (gl[j] == gu[j]) equality_row[j] = m++;
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, st.num_variables);
-  for (size_t e = 0; e < values.size(); ++e)
-    if (equality_row[st.jac_rows[e]] >= 0)
-      J(equality_row[st.jac_rows[e]], st.jac_cols[e]) += values[e];
-  const Eigen::VectorXd sigma = Eigen::BDCSVD<Eigen::MatrixXd>(J).singularValues();
-  return sigma[sigma.size() - 1] / sigma[0];
+  const ConditioningReport r = equalityConditioning(*nlp, x);
+  std::cout << r.summary(*nlp, 4);
+  return {r.weakest.at(0).sigma / r.sigma_max,
+          nlp->constraintName(r.weakest.at(0).rows.at(0).constraint)};
 }
 
 }  // namespace
@@ -81,14 +74,16 @@ double equalityConditioning(const std::vector<std::string>& sets) {
 // the paper's gated control p' = g u_p they are told apart only through the gate
 // g = eps in stance; bounded_velocity writes p' = u_p, whose rows stay independent.
 TEST(WalkingConfigs, BoundedVelocityKeepsTheStandingFeetsDefectsIndependent) {
-  const double gated =
-      equalityConditioning({"horizon.intervals=2", "dynamics.1.planar_velocity=gated_control"});
-  const double bounded =
-      equalityConditioning({"horizon.intervals=2", "dynamics.1.planar_velocity=bounded_velocity"});
-  std::cout << "equality Jacobian sigma_min / sigma_max: gated_control " << gated
-            << ", bounded_velocity " << bounded << "\n";
-  EXPECT_LT(gated, 1e-5);
-  EXPECT_GT(bounded, 100.0 * gated);
+  const Weakest gated = weakestEqualityCombination(
+      {"horizon.intervals=2", "dynamics.1.planar_velocity=gated_control"});
+  const Weakest bounded = weakestEqualityCombination(
+      {"horizon.intervals=2", "dynamics.1.planar_velocity=bounded_velocity"});
+  EXPECT_LT(gated.ratio, 1e-5);
+  EXPECT_NE(gated.heaviest_row.find("contact_kinematics"), std::string::npos) << gated.heaviest_row;
+  EXPECT_TRUE(gated.heaviest_row.find("p x'") != std::string::npos ||
+              gated.heaviest_row.find("p y'") != std::string::npos)
+      << gated.heaviest_row;
+  EXPECT_GT(bounded.ratio, 100.0 * gated.ratio);
 }
 
 TEST(WalkingConfigs, LynxHasThePapersSize) {
