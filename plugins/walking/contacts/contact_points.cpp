@@ -6,10 +6,6 @@
 // eps (planar_gate_floor, default 0 as in the paper) keeps the planar defects of a
 // flat foot's points independent in stance: with g = 0 its 8 planar rows act on 3
 // planar degrees of freedom and their multipliers diverge (docs/walking.md).
-// planar_velocity: bounded_velocity writes the same velocity set without the gate in
-// the defects: p' = R u_p and -g M_V <= u_p,t <= g M_V. Then a flat foot's planar
-// defects have unit coefficients on u_p (independent rows), and the bound rows are
-// inactive while the foot stands still.
 // and the constraints, with delta = sech(k_h h(p)), f_n = n^T f, u_n = n^T u_f:
 //   u_n + K_f (1 - delta) f_n + delta M_fn >= 0     (eq. 7, lower)
 //   u_n + K_f (1 - delta) f_n - delta M_fn <= 0     (eq. 7, upper)
@@ -17,6 +13,10 @@
 //   f_n >= 0,   h(p) >= 0
 // The squared cone together with f_n >= 0 is exactly the cone |t^T f| <= mu f_n
 // (not an approximation) and is smooth where the force vanishes.
+// planar_velocity: bounded_velocity (not the paper's) writes the same velocity set without the gate in
+// the defects: p' = R u_p and -g M_V <= u_p,t <= g M_V. Then a flat foot's planar
+// defects have unit coefficients on u_p (independent rows), and the bound rows are
+// inactive while the foot stands still.
 #include <cmath>
 #include <memory>
 #include <type_traits>
