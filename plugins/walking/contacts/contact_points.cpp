@@ -13,10 +13,10 @@
 //   f_n >= 0,   h(p) >= 0
 // The squared cone together with f_n >= 0 is exactly the cone |t^T f| <= mu f_n
 // (not an approximation) and is smooth where the force vanishes.
-// planar_velocity: bounded_velocity (not the paper's) writes the same velocity set without the gate in
-// the defects: p' = R u_p and -g M_V <= u_p,t <= g M_V. Then a flat foot's planar
-// defects have unit coefficients on u_p (independent rows), and the bound rows are
-// inactive while the foot stands still.
+// planar_velocity: bounded_velocity (not the paper's) writes the same velocity set
+// without the gate in the defects: p' = R u_p and -g M_V <= u_p,t <= g M_V. Then a
+// flat foot's planar defects have unit coefficients on u_p (independent rows), and
+// the bound rows are inactive while the foot stands still.
 #include <cmath>
 #include <memory>
 #include <type_traits>
