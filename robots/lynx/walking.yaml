@@ -101,10 +101,12 @@ solver:
   # the search from the stopped iterate (mpc.resume_unconverged). A barrier
   # floor keeps warm starts off their bounds (the adaptive barrier otherwise
   # drops to the start's tiny complementarity and takes short steps), and the
-  # carried Hessian perturbation spares Ipopt's unperturbed trial factorisation:
-  # 10 s walk, median MPC iteration 4.66 -> 2.77 s, median warm-start Ipopt
-  # iterations 58 -> 44 (docs/walking.md).
-  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-5, perturb_dec_fact: 0.333333}
+  # carried Hessian perturbation spares Ipopt's unperturbed trial factorisation.
+  # 10 s walk, median MPC iteration: 4.66 s without both, 2.68 s with a floor
+  # of 1e-5, 1.62 s with 1e-4, 1.22 s with 1e-3 (20 warm-start Ipopt
+  # iterations); 3e-3 failed more solves, and with 1e-2 (above compl_inf_tol
+  # and acceptable_compl_inf_tol) no solve converged (docs/walking.md).
+  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-3, perturb_dec_fact: 0.333333}
   carry_regularization: warm_starts
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the
