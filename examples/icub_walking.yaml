@@ -100,15 +100,18 @@ solver:
             perturb_dec_fact: 0.1}
   # Receding-horizon iterations: the first acceptable iterate ends a solve
   # (with two in a row, as lynx has, iCub failed 14 solves in 10 s instead of
-  # 7), and a solve is bounded; the driver then runs the fallback plan and resumes the
-  # search from the stopped iterate (mpc.resume_unconverged). A barrier floor
-  # keeps warm starts off their bounds (the adaptive barrier otherwise drops to
-  # the start's tiny complementarity and takes short steps). 10 s walk, median
-  # MPC iteration: 5.03 s without it, 2.45 s with 1e-5, 1.92 s with 1e-4, 1.39 s
-  # with 1e-3 (17 warm-start Ipopt iterations). carry_regularization:
-  # warm_starts, as lynx has, made iCub's iterations cheaper but more of them,
-  # and the fourth step was still in the air at 10 s (docs/walking.md).
+  # 7), and a solve is bounded; the driver then runs the fallback plan and
+  # resumes the search from the stopped iterate (mpc.resume_unconverged). A
+  # barrier floor keeps warm starts off their bounds (the adaptive barrier
+  # otherwise drops to the start's tiny complementarity and takes short
+  # steps), and the carried Hessian perturbation spares Ipopt's unperturbed
+  # trial factorisation. 10 s walk, median MPC iteration: 5.03 s without both,
+  # 2.45 s with a floor of 1e-5, 1.92 s with 1e-4, 1.39 s with 1e-3, and 1.20 s
+  # with the carried perturbation too (18 warm-start Ipopt iterations at 0.068
+  # s; with the floor at 1e-5 the carried perturbation had left the fourth
+  # step in the air at 10 s) (docs/walking.md).
   warm_start_options: {acceptable_iter: 1, max_iter: 150, mu_min: 1.0e-3, perturb_dec_fact: 0.333333}
+  carry_regularization: warm_starts
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the
 # next. The step state machine moves the centroid reference 10 cm each time the
