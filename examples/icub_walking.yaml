@@ -110,7 +110,12 @@ solver:
   # with the carried perturbation too (18 warm-start Ipopt iterations at 0.068
   # s; with the floor at 1e-5 the carried perturbation had left the fourth
   # step in the air at 10 s) (docs/walking.md).
-  warm_start_options: {acceptable_iter: 1, max_iter: 150, mu_min: 1.0e-3, perturb_dec_fact: 0.333333}
+  # mumps_permuting_scaling 0 (no MC64 matching before the ordering) gives
+  # KKT factors with 30% fewer entries, factorised in 21 ms instead of 36 (lynx): a warm
+  # Ipopt iteration costs 0.045 s instead of 0.068 s. The first horizon keeps
+  # MUMPS's automatic choice (7): with 0 it converged to standing.
+  warm_start_options: {acceptable_iter: 1, max_iter: 150, mu_min: 1.0e-3,
+                       perturb_dec_fact: 0.333333, mumps_permuting_scaling: 0}
   carry_regularization: warm_starts
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the

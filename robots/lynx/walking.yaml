@@ -106,7 +106,12 @@ solver:
   # of 1e-5, 1.62 s with 1e-4, 1.22 s with 1e-3 (20 warm-start Ipopt
   # iterations); 3e-3 failed more solves, and with 1e-2 (above compl_inf_tol
   # and acceptable_compl_inf_tol) no solve converged (docs/walking.md).
-  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-3, perturb_dec_fact: 0.333333}
+  # mumps_permuting_scaling 0 (no MC64 matching before the ordering) gives
+  # KKT factors with 30% fewer entries, factorised in 21 ms instead of 36 (lynx): a warm
+  # Ipopt iteration costs 0.045 s instead of 0.065 s. The first horizon keeps
+  # MUMPS's automatic choice (7): with 0 it converged to standing.
+  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-3,
+                       perturb_dec_fact: 0.333333, mumps_permuting_scaling: 0}
   carry_regularization: warm_starts
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the
