@@ -109,8 +109,10 @@ solver:
   # mumps_permuting_scaling 0 (no MC64 matching before the ordering) gives
   # KKT factors with 30% fewer entries, factorised in 21 ms instead of 36 (lynx): a warm
   # Ipopt iteration costs 0.045 s instead of 0.065 s. The first horizon keeps
-  # MUMPS's automatic choice (7): with 0 it converged to standing.
-  warm_start_options: {acceptable_iter: 2, max_iter: 150, mu_min: 1.0e-3,
+  # MUMPS's automatic choice (7): with 0 it converged to standing. A bound of
+  # 100 Ipopt iterations (was 150) keeps every warm-started iteration under 5 s
+  # for 10 of 99 solves failed instead of 6-8 (10 s walks, docs/walking.md).
+  warm_start_options: {acceptable_iter: 2, max_iter: 100, mu_min: 1.0e-3,
                        perturb_dec_fact: 0.333333, mumps_permuting_scaling: 0}
   carry_regularization: warm_starts
 
