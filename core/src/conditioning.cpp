@@ -103,9 +103,8 @@ ConditioningReport equalityConditioning(SparseNlp& nlp, const std::vector<double
   // so the backward error stays eps ||J||. delta keeps R regular for dependent rows.
   const double delta = kResolution * report.sigma_max;
   std::vector<Eigen::Triplet<double>> augmented;
-  for (int c = 0; c < Jt.outerSize(); ++c)
-    for (SparseMatrix::InnerIterator e(Jt, c); e; ++e)
-      augmented.emplace_back(static_cast<int>(e.row()), c, e.value());
+  augmented.reserve(entries.size() + static_cast<size_t>(m_eq));
+  for (const auto& e : entries) augmented.emplace_back(e.col(), e.row(), e.value());
   for (int r = 0; r < m_eq; ++r) augmented.emplace_back(n_free + r, r, delta);
   SparseMatrix Aug(n_free + m_eq, m_eq);
   Aug.setFromTriplets(augmented.begin(), augmented.end());
@@ -150,8 +149,8 @@ ConditioningReport equalityConditioning(SparseNlp& nlp, const std::vector<double
     bool converged = true;
     for (int i = 0; i < want; ++i)
       converged = converged && std::abs(next[i] - sigma[i]) <= 1e-6 * next[i] + delta;
-    sigma = next;
-    if (converged && it > 0) break;
+    sigma = next;  // the first pass never converges: sigma starts at the largest double
+    if (converged) break;
   }
   for (int i = 0; i < want; ++i) {
     const bool unresolved = sigma[i] <= 10.0 * delta;
