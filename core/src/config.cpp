@@ -557,7 +557,7 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
   if (const YAML::Node m = root["mpc"]) {
     checkKeys(c, m,
               {"duration", "apply_intervals", "max_iterations", "accept_unconverged_violation",
-               "resume_unconverged"},
+               "resume_unconverged", "hold_until_first_plan"},
               "mpc");
     s.has_mpc = true;
     if (!m["duration"]) fail(c, m, "mpc: missing key 'duration' (seconds of motion)");
@@ -578,6 +578,12 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
       if (!YAML::convert<bool>::decode(r, value))
         fail(c, r, "mpc: resume_unconverged must be true or false");
       s.mpc.resume_unconverged = value;
+    }
+    if (const YAML::Node r = m["hold_until_first_plan"]) {
+      bool value = false;
+      if (!YAML::convert<bool>::decode(r, value))
+        fail(c, r, "mpc: hold_until_first_plan must be true or false");
+      s.mpc.hold_until_first_plan = value;
     }
   }
   s.problem = problem;

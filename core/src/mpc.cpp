@@ -40,6 +40,34 @@ class Context final : public MpcContext {
   std::map<std::string, std::string> published_;
 };
 
+// The initial guess as a plan that holds the robot still (hold_until_first_plan).
+PrimalDual restPlan(TranscribedNlp& nlp) {
+  PrimalDual rest;
+  rest.x.resize(static_cast<size_t>(nlp.structure().num_variables));
+  nlp.initialGuess(rest.x.data());
+  const int nx = nlp.problem().layout.numStates();
+  std::vector<double> z0(static_cast<size_t>(nlp.problem().layout.knotSize())), z(z0.size());
+  nlp.knotVector(rest.x.data(), 0, z0.data());
+  const double tol = MpcSettings::kRestTolerance;
+  for (int k = 1; k < nlp.numKnots(); ++k) {
+    nlp.knotVector(rest.x.data(), k, z.data());
+    for (int i = 0; i < nx; ++i)
+      if (std::abs(z[size_t(i)] - z0[size_t(i)]) > tol)
+        throw ConfigError("mpc: hold_until_first_plan needs an initial guess at rest, but state '" +
+                          nlp.problem().layout.componentName(i) + "' moves from " +
+                          std::to_string(z0[size_t(i)]) + " at knot 0 to " +
+                          std::to_string(z[size_t(i)]) + " at knot " + std::to_string(k) +
+                          " (a guess translation, or a moving guess)");
+  }
+  const TranscribedNlp::Violation v = nlp.maxViolation(rest.x.data());
+  if (v.value > tol)
+    throw ConfigError(
+        "mpc: hold_until_first_plan needs an initial guess that is a feasible rest, "
+        "but it violates " +
+        v.where + " by " + std::to_string(v.value) + " (more than " + std::to_string(tol) + ")");
+  return rest;
+}
+
 }  // namespace
 
 MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& settings,
@@ -63,6 +91,12 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
   std::vector<std::vector<double>> executed(apply, std::vector<double>(nz));
   std::vector<double> times(apply), x_next(nx), z(nz), residual;
   const std::vector<TranscribedNlp::InitialStateRow> initial_rows = nlp.initialStateRows();
+  PrimalDual rest;  // the held initial guess (hold_until_first_plan)
+  bool have_plan = false;
+  if (settings.hold_until_first_plan) {
+    rest = restPlan(nlp);
+    fallback = rest;
+  }
 
   for (int it = 0; it < iterations; ++it) {
     if (stop_flag && stop_flag->load()) {
@@ -92,16 +126,19 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
         !sol.solution.x.empty() &&
         nlp.maxViolation(sol.solution.x.data()).value <= settings.accept_unconverged_violation) {
       rec.applied_unconverged = true;
-    } else if (!solveSucceeded(sol.status) && have_warm) {
+    } else if (!solveSucceeded(sol.status) && (have_warm || settings.hold_until_first_plan)) {
       plan = &fallback;
       rec.used_fallback = true;
     }
+    const bool holding = rec.used_fallback && !have_plan && settings.hold_until_first_plan;
+    have_plan = have_plan || !rec.used_fallback;
     const bool resume = rec.used_fallback && settings.resume_unconverged &&
                         sol.status == SolveStatus::MaxIterations &&
                         sol.solution.x.size() == plan->x.size();
     if (plan->x.empty())
       throw Error("MPC iteration " + std::to_string(it) + ": the solver returned no point");
-    fallback_streak = rec.used_fallback ? fallback_streak + 1 : 0;
+    // Holding the rest plan never runs out of knots.
+    fallback_streak = rec.used_fallback && !holding ? fallback_streak + 1 : 0;
     // The good plan has N intervals; after s fallbacks this iteration would run
     // its knots s*apply .. and start the next from knot (s+1)*apply.
     if ((fallback_streak + 1) * apply > problem.horizon.intervals) {
@@ -127,8 +164,10 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
 
     nlp.knotVector(plan->x.data(), apply, z.data());
     std::copy(z.begin(), z.begin() + nx, x_next.begin());
-    fallback = nlp.shift(*plan, apply);
-    warm = resume ? nlp.shift(sol.solution, apply) : fallback;
+    fallback = holding ? rest : nlp.shift(*plan, apply);
+    // While the robot is held its state is the one the stopped search started
+    // from: continue that search as it is.
+    warm = resume ? (holding ? sol.solution : nlp.shift(sol.solution, apply)) : fallback;
     have_warm = true;
     nlp.setStartTime(rec.t + apply * dt);
     nlp.setInitialState(x_next.data());

@@ -306,6 +306,88 @@ TEST(Mpc, ResumeUnconvergedWarmStartsFromTheStoppedIterate) {
   }
 }
 
+// hold_until_first_plan: until a solve succeeds, a failed solve holds the robot
+// in its initial state (the guess at rest), and with resume_unconverged the
+// stopped search continues unshifted.
+TEST(Mpc, HoldsTheRestPlanUntilTheFirstSolveSucceeds) {
+  ocelot::Setup s =
+      load("double_integrator_mpc.yaml",
+           {"mpc.duration=0.25", "mpc.hold_until_first_plan=true", "mpc.resume_unconverged=true"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  TruncatingSolver solver(s.solver, {0, 1});
+  const int pos = s.problem->layout.get("position").offset;
+  const int vel = s.problem->layout.get("velocity").offset;
+  std::vector<double> positions, velocities;
+  auto observer = [&](const std::vector<std::vector<double>>& knots, const std::vector<double>&,
+                      const MpcIterationRecord&, const MpcContext&) {
+    positions.push_back(knots[0][pos]);
+    velocities.push_back(knots[0][vel]);
+  };
+  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
+  ASSERT_EQ(r.iterations.size(), 5u);
+  EXPECT_FALSE(r.plan_exhausted);
+  EXPECT_TRUE(r.iterations[0].used_fallback);
+  EXPECT_TRUE(r.iterations[1].used_fallback);
+  EXPECT_FALSE(r.iterations[2].used_fallback);
+  // The held iterations run the rest, not the truncated iterate (+0.01), so the
+  // first converged plan starts from the initial state too.
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(positions[size_t(i)], 0.0) << i;
+    EXPECT_EQ(velocities[size_t(i)], 0.0) << i;
+  }
+  EXPECT_NEAR(positions[2], 0.0, 1e-12);
+  EXPECT_NEAR(velocities[2], 0.0, 1e-12);
+  EXPECT_GT(positions[3], 0.0) << "the first converged plan moves toward the target";
+  // Each resumed start is the stopped iterate itself: the state it started from was held.
+  ASSERT_EQ(solver.iterates.size(), 2u);
+  EXPECT_TRUE(solver.starts[0].empty());
+  EXPECT_EQ(solver.starts[1], solver.iterates[0]);
+  EXPECT_EQ(solver.starts[2], solver.iterates[1]);
+}
+
+// The hold runs the rest plan for as long as the solves fail: it never runs out,
+// unlike a last good plan.
+TEST(Mpc, HoldingNeverExhaustsAPlan) {
+  ocelot::Setup s =
+      load("double_integrator_mpc.yaml", {"mpc.duration=1.5", "mpc.hold_until_first_plan=true"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  std::vector<int> all;
+  for (int i = 0; i < 100; ++i) all.push_back(i);
+  FailingSolver solver(s.solver, all);
+  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, nullptr, nullptr);
+  EXPECT_FALSE(r.plan_exhausted) << r.message;
+  ASSERT_EQ(r.iterations.size(), 30u);
+  for (const auto& it : r.iterations) EXPECT_TRUE(it.used_fallback);
+}
+
+TEST(Mpc, HoldNeedsAnInitialGuessThatIsAFeasibleRest) {
+  struct Case {
+    std::vector<std::string> sets;
+    std::vector<std::string> expected;
+  };
+  const std::vector<Case> cases = {
+      // The guess moves: position 0.5 at knots >= 1, while the state starts at 0.
+      {{"bounds.position.initial_guess=[0.5]"}, {"at rest", "position", "knot 1"}},
+      // At rest but infeasible: the acceleration guess violates the dynamics.
+      {{"bounds.acceleration.initial_guess=[1]"}, {"feasible rest", "violates"}},
+      {{"mpc.hold_until_first_plan=sometimes"}, {"hold_until_first_plan must be true or false"}},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> sets = c.sets;
+    sets.push_back("mpc.duration=0.1");
+    if (c.sets[0].rfind("mpc.", 0) != 0) sets.push_back("mpc.hold_until_first_plan=true");
+    try {
+      ocelot::Setup s = load("double_integrator_mpc.yaml", sets);
+      auto nlp = s.transcription->transcribe(s.problem);
+      runMpc(*nlp, *s.solver, s.mpc, s.hooks, nullptr, nullptr);
+      FAIL() << c.sets[0] << " was accepted";
+    } catch (const ConfigError& e) {
+      for (const std::string& piece : c.expected)
+        EXPECT_NE(std::string(e.what()).find(piece), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Faults, NaNNamesThePluginAndKnot) {
   ocelot::Setup s = load("double_integrator.yaml", {"horizon.intervals=10"});
   auto nlp = s.transcription->transcribe(s.problem);

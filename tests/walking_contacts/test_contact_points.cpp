@@ -7,6 +7,8 @@
 #include <iostream>
 #include <random>
 
+#include "ocelot/robot/centroidal.hpp"
+#include "ocelot/robot/model.hpp"
 #include "ocelot/walking/variables.hpp"
 #include "support.hpp"
 
@@ -14,6 +16,13 @@ namespace ocelot::test {
 namespace {
 
 constexpr double kM = 100.0, kKf = 200.0, kKh = 300.0, kKt = 10.0, kMu = 0.3;
+
+Eigen::Vector3d centerOfMassAt(const walking::RobotResource& robot, const Eigen::VectorXd& q) {
+  robot::Data data(*robot.model);
+  robot::computeKinematics(*robot.model, data, q);
+  robot::computeCentroidal(*robot.model, data);
+  return robot::centerOfMass(*robot.model, data);
+}
 
 std::vector<double> cat(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                         const Eigen::Vector3d& c) {
@@ -83,7 +92,8 @@ TEST(ContactPoints, InitialStateIsTheStandingRobotCarryingItsWeight) {
   const double share = robot->weight() / 8;
   EXPECT_NEAR(robot->mass(), 30.0, 1e-9);
   const double xs[4] = {0.08, 0.08, -0.08, -0.08}, ys[4] = {0.04, -0.04, 0.04, -0.04};
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  Eigen::Vector3d total = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d com = centerOfMassAt(*robot, robot->initial_q);
   for (const std::string foot : {"left", "right"})
     for (int i = 0; i < 4; ++i) {
       SCOPED_TRACE(foot + std::to_string(i));
@@ -103,10 +113,17 @@ TEST(ContactPoints, InitialStateIsTheStandingRobotCarryingItsWeight) {
         EXPECT_EQ(P.initial_guess[1][P.layout.get(walking::pointForceControl(foot, i)).offset + a],
                   0.0);
       }
-      EXPECT_NEAR(P.initial_state[f + 2], share, 1e-12);
+      // Vertical, pushing, and near the equal share (the CoM is near the points' centroid).
+      EXPECT_NEAR(P.initial_state[f], 0.0, 1e-12);
+      EXPECT_NEAR(P.initial_state[f + 1], 0.0, 1e-12);
+      EXPECT_NEAR(P.initial_state[f + 2], share, 0.2 * share);
+      const Eigen::Vector3d pos(&P.initial_state[p]);
+      moment += (pos - com).cross(Eigen::Vector3d(&P.initial_state[f]));
     }
   EXPECT_NEAR(total.z(), robot->weight(), 1e-9);
   EXPECT_NEAR(total.head<2>().norm(), 0.0, 1e-12);
+  // At rest: no moment about the CoM, so neither the state nor a standing plan turns.
+  EXPECT_LT(moment.norm(), 1e-10) << moment.transpose();
 }
 
 TEST(ContactPoints, InitialForcesFollowTheNormalOfASlope) {
@@ -114,10 +131,31 @@ TEST(ContactPoints, InitialForcesFollowTheNormalOfASlope) {
       "resources: [{plugin: slope, name: ramp, angle: 0.05, height: -0.01}]\n"
       "dynamics: [{plugin: contact_points, surface: ramp}]\n");
   const OcpProblem& P = *s.problem;
-  const int f = P.layout.get("left_2_f").offset;
+  // At rest the forces carry the weight vertically: each has a normal part and a
+  // friction part along the slope, inside the cone (tan 0.05 < 0.3).
   const Eigen::Vector3d n(-std::sin(0.05), 0, std::cos(0.05));
-  const double share = 30.0 * walking::kGravity / 8;
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(P.initial_state[f + a], share * n[a], 1e-9);
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (const std::string foot : {"left", "right"})
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d f(&P.initial_state[P.layout.get(walking::pointForce(foot, i)).offset]);
+      total += f;
+      const double normal = n.dot(f);
+      EXPECT_GT(normal, 0.0);
+      EXPECT_LE((f - normal * n).norm(), 0.3 * normal);
+      EXPECT_NEAR((f - normal * n).norm() / normal, std::tan(0.05), 0.02);
+    }
+  EXPECT_NEAR((total - Eigen::Vector3d(0, 0, 30.0 * walking::kGravity)).norm(), 0.0, 1e-9);
+}
+
+TEST(ContactPoints, ARobotThatCannotStandAtRestIsRejected) {
+  // Too steep for the friction: tan 0.4 = 0.42 > 0.3.
+  expectErrorContaining(
+      [] {
+        buildProblem(
+            "resources: [{plugin: slope, name: ramp, angle: 0.4, height: -0.2}]\n"
+            "dynamics: [{plugin: contact_points, surface: ramp}]\n");
+      },
+      {"contact_points", "friction force", "too steep"});
 }
 
 TEST(ContactPoints, VelocityGateStopsPlanarMotionOnTheSurfaceOnly) {
@@ -323,7 +361,7 @@ TEST(ContactPoints, FrictionRowsAreExactlyTheTrueCone) {
   std::uniform_real_distribution<double> X(-0.3, 0.6), Fn(-20.0, 80.0), ratio(0.0, 0.6);
   for (const std::string surface :
        {"{plugin: flat_ground, name: surface}",
-        "{plugin: slope, name: surface, angle: 0.3, "
+        "{plugin: slope, name: surface, angle: 0.25, "
         "direction: 2.0, height: -0.05}",
         "{plugin: smooth_step, name: surface, height: 0.05, position: 0.3, width: 0.02}"}) {
     SCOPED_TRACE(surface);

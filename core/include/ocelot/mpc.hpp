@@ -70,6 +70,13 @@ struct MpcSettings {
   // that a search spread over several bounded iterations is not thrown away.
   // The fallback of the next iteration stays the last good plan.
   bool resume_unconverged = false;
+  // Until a solve succeeds, a failed solve holds the robot in its initial state:
+  // the NLP's initial guess, which must then be at rest (every knot's state the
+  // initial state) and feasible to kRestTolerance. With resume_unconverged, the
+  // stopped search continues unshifted, since the state it started from is held.
+  // A long cold solve can then be bounded like the warm ones (the robot waits).
+  bool hold_until_first_plan = false;
+  static constexpr double kRestTolerance = 1e-6;
 };
 
 // Called after each iteration (after the hooks) with the executed knot vectors

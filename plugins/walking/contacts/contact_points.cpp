@@ -17,6 +17,7 @@
 // without the gate in the defects: p' = R u_p and -g M_V <= u_p,t <= g M_V. Then a
 // flat foot's planar defects have unit coefficients on u_p (independent rows), and
 // the bound rows are inactive while the foot stands still.
+#include <Eigen/Dense>
 #include <cmath>
 #include <memory>
 #include <type_traits>
@@ -113,7 +114,7 @@ class ContactPoints final : public ProblemComponent {
     resolveSurface(ctx, p);
     points_ = contactPoints(*robot_);
     const InitialKinematics ik = initialKinematics(*robot_, instance_);
-    const double share = robot_->weight() / static_cast<double>(points_.size());
+    std::vector<Eigen::Vector3d> normals;
     for (size_t k = 0; k < points_.size(); ++k) {
       const Eigen::Vector3d& pos = ik.points[k];
       WalkingSurface::Scalar h;
@@ -128,10 +129,10 @@ class ContactPoints final : public ProblemComponent {
                    "); move the surface or the robot so that no point penetrates it");
       WalkingSurface::Scalar R[9];
       geometry_.surface->frame(pos.data(), R);
-      const Eigen::Vector3d normal(R[2].value, R[5].value, R[8].value);
+      normals.emplace_back(R[2].value, R[5].value, R[8].value);
       p0_.push_back(pos);
-      f0_.push_back(share * normal);
     }
+    f0_ = restingForces(ik.com, normals);
   }
 
   void declareVariables(VariableLayout& layout) override {
@@ -291,6 +292,50 @@ class ContactPoints final : public ProblemComponent {
   }
 
  private:
+  // Forces that hold the robot at rest in its initial configuration: they carry
+  // its weight and have no moment about the CoM (the centre of pressure under
+  // the CoM), the least change from an equal vertical share. An equal share alone
+  // turns a robot whose CoM is not above the points' centroid, and pushes it
+  // sideways on a slope, so neither its initial state nor a standing plan would
+  // be at rest.
+  std::vector<Eigen::Vector3d> restingForces(const Eigen::Vector3d& com,
+                                             const std::vector<Eigen::Vector3d>& normals) const {
+    const Eigen::Index n = static_cast<Eigen::Index>(points_.size());
+    Eigen::MatrixXd A(6, 3 * n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::Vector3d r = p0_[size_t(k)] - com;
+      A.block<3, 3>(0, 3 * k).setIdentity();
+      A.block<3, 3>(3, 3 * k) << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+    }
+    Eigen::VectorXd wrench = Eigen::VectorXd::Zero(6), equal = Eigen::VectorXd::Zero(3 * n);
+    wrench[2] = robot_->weight();
+    for (Eigen::Index k = 0; k < n; ++k) equal[3 * k + 2] = robot_->weight() / double(n);
+    const Eigen::VectorXd f =
+        equal +
+        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(A).solve(wrench - A * equal);
+    std::vector<Eigen::Vector3d> forces;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::Vector3d fk = f.segment<3>(3 * k);
+      const double normal = normals[size_t(k)].dot(fk);
+      const double tangential = (fk - normal * normals[size_t(k)]).norm();
+      const std::string where = "plugin '" + instance_ + "': point " + points_[size_t(k)].label;
+      if (normal <= 0.0)
+        throw ConfigError(where + " would have to pull (normal force " + std::to_string(normal) +
+                          " N) to hold the robot at rest in its initial configuration: its CoM "
+                          "(x = " +
+                          std::to_string(com.x()) + ", y = " + std::to_string(com.y()) +
+                          ") is not above the contact points' support; change the robot's "
+                          "initial_posture");
+      if (tangential > s_.friction * normal)
+        throw ConfigError(where + " would need a friction force " + std::to_string(tangential) +
+                          " N against a normal force " + std::to_string(normal) +
+                          " N to hold the robot at rest (more than friction " +
+                          std::to_string(s_.friction) + " allows): the surface is too steep");
+      forces.push_back(fk);
+    }
+    return forces;
+  }
+
   // The surface named by `surface`; flat ground at z = 0 when the default name is
   // not a resource and no other walking surface is configured.
   void resolveSurface(const BuildContext& ctx, const Params& p) {
