@@ -55,9 +55,8 @@ constraints:
   # A stance the legs reach: without it the same foot stepped again and again
   # (lynx: 35 cm, then 70 cm). The CoM must get over the front foot before the
   # rear one lifts, so at 5 cm/s a short stance is what makes steps frequent:
-  # 0.25 m gave 2 steps in 10 s on iCub, 0.14 m 3 and 0.11 m 4 (docs/walking.md);
-  # 0.10 m since the robot waits for its first plan (4 steps, 3 with 0.11 m).
-  - {plugin: feet_sagittal_distance, max_distance: 0.10}
+  # 0.25 m gave 2 steps in 10 s on iCub, 0.14 m 3 and 0.11 m 4 (docs/walking.md).
+  - {plugin: feet_sagittal_distance, max_distance: 0.11}
 
 bounds:
   momentum: {lower: [-.inf, -.inf, -.inf, -10, -10, -10], upper: [.inf, .inf, .inf, 10, 10, 10]}
@@ -88,7 +87,7 @@ solver:
   plugin: ipopt
   options: {tol: 1.0e-4, constr_viol_tol: 1.0e-4, dual_inf_tol: 1.0, compl_inf_tol: 1.0e-3,
             acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
-            max_iter: 60, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
+            max_iter: 3000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
             # MUMPS's automatic scaling, recomputed at every factorisation, doubled
             # the time per iteration. SCOTCH orders the KKT matrix for a 3-4x
             # faster factorisation than the automatic choice (AMF); the plugin's
@@ -128,11 +127,6 @@ solver:
 # executed touch-down made the same foot step again and again), and reports the
 # executed steps in summary.json. Spreading each move over 0.5 s (5 iterations)
 # instead of one jump: 10-20% fewer warm-start iterations and failed solves.
-# The first solve, from the robot at rest, needs 300-400 Ipopt iterations: it is
-# bounded at 60 (about 6 s, the options' max_iter) and, until a plan has
-# converged, the robot holds its rest while the next iterations continue the
-# same search (hold_until_first_plan, resume_unconverged): 4 MPC iterations of
-# at most 6.5 s instead of one of 30-35 s (docs/walking.md).
-mpc: {duration: 10.0, resume_unconverged: true, hold_until_first_plan: true}
+mpc: {duration: 10.0, resume_unconverged: true}
 hooks:
   - {plugin: walking_steps, advance: 0.1, advance_on: planned_centroid, advance_time: 0.5}

@@ -85,7 +85,7 @@ solver:
   # Converged = Ipopt success, or "solved to acceptable level" with these tolerances.
   options: {tol: 1.0e-4, constr_viol_tol: 1.0e-4, dual_inf_tol: 1.0, compl_inf_tol: 1.0e-3,
             acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
-            max_iter: 60, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
+            max_iter: 1000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
             # MUMPS's automatic scaling, recomputed at every factorisation, doubled
             # the time per iteration. SCOTCH orders the KKT matrix for a 3-4x
             # faster factorisation than the automatic choice (AMF); the plugin's
@@ -123,11 +123,6 @@ solver:
 # executed touch-down made the same foot step again and again), and reports the
 # executed steps in summary.json. Spreading each move over 0.5 s (5 iterations)
 # instead of one jump: 10-20% fewer warm-start iterations and failed solves.
-# The first solve, from the robot at rest, needs 300-400 Ipopt iterations: it is
-# bounded at 60 (about 6 s, the options' max_iter) and, until a plan has
-# converged, the robot holds its rest while the next iterations continue the
-# same search (hold_until_first_plan, resume_unconverged): 4 MPC iterations of
-# at most 6.5 s instead of one of 30-35 s (docs/walking.md).
-mpc: {duration: 10.0, resume_unconverged: true, hold_until_first_plan: true}
+mpc: {duration: 10.0, resume_unconverged: true}
 hooks:
   - {plugin: walking_steps, advance: 0.1, advance_on: planned_centroid, advance_time: 0.5}

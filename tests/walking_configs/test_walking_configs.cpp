@@ -2,12 +2,15 @@
 // checker, plugin by plugin and as an assembled NLP.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 
 #include "ocelot/conditioning.hpp"
 #include "ocelot/config.hpp"
 #include "ocelot/derivative_check.hpp"
+#include "ocelot/error.hpp"
+#include "ocelot/mpc.hpp"
 
 using namespace ocelot;
 
@@ -84,6 +87,45 @@ TEST(WalkingConfigs, BoundedVelocityKeepsTheStandingFeetsDefectsIndependent) {
               gated.heaviest_row.find("p y'") != std::string::npos)
       << gated.heaviest_row;
   EXPECT_GT(bounded.ratio, 100.0 * gated.ratio);
+}
+
+// With initial_forces: at_rest the initial guess of a walking config is a feasible
+// standing plan, which mpc.hold_until_first_plan accepts; the equal share turns the
+// robot (its CoM is not above the points' centroid), and the driver says so.
+TEST(WalkingConfigs, AtRestForcesMakeTheGuessAFeasibleStandingPlan) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> configs = {
+      {std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml", {}}};
+  if (std::filesystem::exists(icubUrdf()))
+    configs.push_back({std::string(OCELOT_SOURCE_DIR) + "/examples/icub_walking.yaml",
+                       {"robot.urdf=" + icubUrdf()}});
+  for (const auto& [path, base] : configs) {
+    SCOPED_TRACE(path);
+    for (const std::string forces : {"at_rest", "equal_share"}) {
+      std::vector<std::string> sets = base;
+      sets.push_back("dynamics.1.initial_forces=" + forces);
+      sets.push_back("mpc.hold_until_first_plan=true");
+      ocelot::Setup s = load(path, sets);
+      auto nlp = s.transcription->transcribe(s.problem);
+      std::vector<double> x(nlp->structure().num_variables);
+      nlp->initialGuess(x.data());
+      const TranscribedNlp::Violation v = nlp->maxViolation(x.data());
+      std::cout << forces << ": guess violation " << v.value << " (" << v.where << ")\n";
+      const std::atomic<bool> stop{true};  // check the settings, solve nothing
+      if (forces == "at_rest") {
+        EXPECT_LT(v.value, 1e-9) << v.where;
+        EXPECT_NO_THROW(runMpc(*nlp, *s.solver, s.mpc, s.hooks, nullptr, &stop));
+      } else {
+        EXPECT_GT(v.value, 1e-3);
+        EXPECT_NE(v.where.find("centroidal_momentum"), std::string::npos) << v.where;
+        try {
+          runMpc(*nlp, *s.solver, s.mpc, s.hooks, nullptr, &stop);
+          ADD_FAILURE() << "a guess that is not at rest was accepted";
+        } catch (const ConfigError& e) {
+          EXPECT_NE(std::string(e.what()).find("feasible rest"), std::string::npos) << e.what();
+        }
+      }
+    }
+  }
 }
 
 TEST(WalkingConfigs, LynxHasThePapersSize) {

@@ -92,8 +92,7 @@ TEST(ContactPoints, InitialStateIsTheStandingRobotCarryingItsWeight) {
   const double share = robot->weight() / 8;
   EXPECT_NEAR(robot->mass(), 30.0, 1e-9);
   const double xs[4] = {0.08, 0.08, -0.08, -0.08}, ys[4] = {0.04, -0.04, 0.04, -0.04};
-  Eigen::Vector3d total = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
-  const Eigen::Vector3d com = centerOfMassAt(*robot, robot->initial_q);
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (const std::string foot : {"left", "right"})
     for (int i = 0; i < 4; ++i) {
       SCOPED_TRACE(foot + std::to_string(i));
@@ -113,17 +112,10 @@ TEST(ContactPoints, InitialStateIsTheStandingRobotCarryingItsWeight) {
         EXPECT_EQ(P.initial_guess[1][P.layout.get(walking::pointForceControl(foot, i)).offset + a],
                   0.0);
       }
-      // Vertical, pushing, and near the equal share (the CoM is near the points' centroid).
-      EXPECT_NEAR(P.initial_state[f], 0.0, 1e-12);
-      EXPECT_NEAR(P.initial_state[f + 1], 0.0, 1e-12);
-      EXPECT_NEAR(P.initial_state[f + 2], share, 0.2 * share);
-      const Eigen::Vector3d pos(&P.initial_state[p]);
-      moment += (pos - com).cross(Eigen::Vector3d(&P.initial_state[f]));
+      EXPECT_NEAR(P.initial_state[f + 2], share, 1e-12);
     }
   EXPECT_NEAR(total.z(), robot->weight(), 1e-9);
   EXPECT_NEAR(total.head<2>().norm(), 0.0, 1e-12);
-  // At rest: no moment about the CoM, so neither the state nor a standing plan turns.
-  EXPECT_LT(moment.norm(), 1e-10) << moment.transpose();
 }
 
 TEST(ContactPoints, InitialForcesFollowTheNormalOfASlope) {
@@ -131,8 +123,50 @@ TEST(ContactPoints, InitialForcesFollowTheNormalOfASlope) {
       "resources: [{plugin: slope, name: ramp, angle: 0.05, height: -0.01}]\n"
       "dynamics: [{plugin: contact_points, surface: ramp}]\n");
   const OcpProblem& P = *s.problem;
-  // At rest the forces carry the weight vertically: each has a normal part and a
-  // friction part along the slope, inside the cone (tan 0.05 < 0.3).
+  const int f = P.layout.get("left_2_f").offset;
+  const Eigen::Vector3d n(-std::sin(0.05), 0, std::cos(0.05));
+  const double share = 30.0 * walking::kGravity / 8;
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(P.initial_state[f + a], share * n[a], 1e-9);
+}
+
+// initial_forces: at_rest: the initial forces carry the weight with no moment about
+// the CoM, so neither the initial state nor a standing plan turns the robot.
+TEST(ContactPoints, AtRestInitialForcesHaveNoMomentAboutTheCom) {
+  ocelot::Setup s = buildProblem("dynamics: [{plugin: contact_points, initial_forces: at_rest}]\n");
+  const OcpProblem& P = *s.problem;
+  auto robot = s.resources.get<walking::RobotResource>("robot", "test");
+  const Eigen::Vector3d com = centerOfMassAt(*robot, robot->initial_q);
+  const double share = robot->weight() / 8;
+  Eigen::Vector3d total = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
+  double largest_change = 0.0;
+  for (const std::string foot : {"left", "right"})
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d f(&P.initial_state[P.layout.get(walking::pointForce(foot, i)).offset]);
+      const Eigen::Vector3d p(
+          &P.initial_state[P.layout.get(walking::pointPosition(foot, i)).offset]);
+      total += f;
+      moment += (p - com).cross(f);
+      EXPECT_NEAR(f.head<2>().norm(), 0.0, 1e-12) << "level ground: vertical forces";
+      EXPECT_GT(f.z(), 0.0);
+      largest_change = std::max(largest_change, std::abs(f.z() - share));
+      for (int k : {0, 1, 2})  // the guess holds them
+        EXPECT_EQ(P.initial_guess[size_t(k)][P.layout.get(walking::pointForce(foot, i)).offset + 2],
+                  f.z());
+    }
+  EXPECT_NEAR((total - Eigen::Vector3d(0, 0, robot->weight())).norm(), 0.0, 1e-9);
+  EXPECT_LT(moment.norm(), 1e-10) << moment.transpose();
+  // lynx's CoM is not above the points' centroid: the shares differ from equal ones.
+  std::cout << "largest change from the equal share: " << largest_change << " N of " << share
+            << "\n";
+  EXPECT_GT(largest_change, 1e-3);
+  EXPECT_LT(largest_change, 0.5 * share);
+}
+
+TEST(ContactPoints, AtRestOnASlopeFrictionCarriesTheWeightVertically) {
+  ocelot::Setup s = buildProblem(
+      "resources: [{plugin: slope, name: ramp, angle: 0.05, height: -0.01}]\n"
+      "dynamics: [{plugin: contact_points, surface: ramp, initial_forces: at_rest}]\n");
+  const OcpProblem& P = *s.problem;
   const Eigen::Vector3d n(-std::sin(0.05), 0, std::cos(0.05));
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (const std::string foot : {"left", "right"})
@@ -141,21 +175,20 @@ TEST(ContactPoints, InitialForcesFollowTheNormalOfASlope) {
       total += f;
       const double normal = n.dot(f);
       EXPECT_GT(normal, 0.0);
-      EXPECT_LE((f - normal * n).norm(), 0.3 * normal);
-      EXPECT_NEAR((f - normal * n).norm() / normal, std::tan(0.05), 0.02);
+      EXPECT_NEAR((f - normal * n).norm() / normal, std::tan(0.05), 0.02) << "inside the cone";
     }
   EXPECT_NEAR((total - Eigen::Vector3d(0, 0, 30.0 * walking::kGravity)).norm(), 0.0, 1e-9);
-}
-
-TEST(ContactPoints, ARobotThatCannotStandAtRestIsRejected) {
   // Too steep for the friction: tan 0.4 = 0.42 > 0.3.
   expectErrorContaining(
       [] {
         buildProblem(
             "resources: [{plugin: slope, name: ramp, angle: 0.4, height: -0.2}]\n"
-            "dynamics: [{plugin: contact_points, surface: ramp}]\n");
+            "dynamics: [{plugin: contact_points, surface: ramp, initial_forces: at_rest}]\n");
       },
       {"contact_points", "friction force", "too steep"});
+  expectErrorContaining(
+      [] { buildProblem("dynamics: [{plugin: contact_points, initial_forces: resting}]\n"); },
+      {"initial_forces", "at_rest"});
 }
 
 TEST(ContactPoints, VelocityGateStopsPlanarMotionOnTheSurfaceOnly) {
@@ -361,7 +394,7 @@ TEST(ContactPoints, FrictionRowsAreExactlyTheTrueCone) {
   std::uniform_real_distribution<double> X(-0.3, 0.6), Fn(-20.0, 80.0), ratio(0.0, 0.6);
   for (const std::string surface :
        {"{plugin: flat_ground, name: surface}",
-        "{plugin: slope, name: surface, angle: 0.25, "
+        "{plugin: slope, name: surface, angle: 0.3, "
         "direction: 2.0, height: -0.05}",
         "{plugin: smooth_step, name: surface, height: 0.05, position: 0.3, width: 0.02}"}) {
     SCOPED_TRACE(surface);

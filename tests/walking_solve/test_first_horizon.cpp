@@ -1,18 +1,15 @@
-// The first 2 s horizon from the robot at rest, centroid reference 10 cm ahead
-// (the shipped robots/lynx/walking.yaml): its bounded solves, resumed while the
-// robot holds its rest, converge, and the plan is a step that nobody scripted:
-// the weight shifts first, then all points of one foot rise at least 1 cm with
-// normal forces under 1% of the weight, and the foot lands at least 5 cm ahead;
-// the contact physics hold at every knot.
+// One 2 s horizon from standing, centroid reference 10 cm ahead (the shipped
+// robots/lynx/walking.yaml, solved once): Ipopt converges, and the plan is a
+// step that nobody scripted: the weight shifts first, then all points of one
+// foot rise at least 1 cm with normal forces under 1% of the weight, and the
+// foot lands at least 5 cm ahead; the contact physics hold at every knot.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <iostream>
 
 #include "ocelot/config.hpp"
-#include "ocelot/mpc.hpp"
 #include "ocelot/walking/metrics.hpp"
 #include "ocelot/walking/resources.hpp"
 
@@ -35,36 +32,8 @@ Plan solveFirstHorizon() {
   Setup s = buildSetup(c, registry);
   auto nlp = s.transcription->transcribe(s.problem);
   Plan plan;
-  // The run's own driver and settings, stopped at the first converged plan.
-  std::atomic<bool> stop{false};
-  std::vector<double> x;
-  int held = 0;
-  auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
-                      const MpcIterationRecord& rec, const MpcContext& ctx) {
-    plan.result.iterations += rec.solver_iterations;
-    plan.result.solve_time_s += rec.solve_time_s;
-    if (rec.used_fallback) {
-      ++held;
-      return;
-    }
-    plan.result.status = rec.status;
-    plan.result.message = rec.message;
-    x = ctx.solution();
-    plan.violation = nlp->maxViolation(x.data());  // before the driver moves the initial state
-    stop = true;
-  };
-  MpcSettings settings = s.mpc;
-  settings.max_iterations = 10;
-  runMpc(*nlp, *s.solver, settings, s.hooks, observer, &stop);
-  EXPECT_FALSE(x.empty()) << "no converged plan in 10 MPC iterations";
-  if (x.empty()) x.assign(static_cast<size_t>(nlp->structure().num_variables), 0.0);
-  plan.result.solution.x = x;
-  // The robot held its rest meanwhile, so the plan starts from the initial state.
-  std::vector<double> z0(static_cast<size_t>(s.problem->layout.knotSize()));
-  nlp->knotVector(x.data(), 0, z0.data());
-  for (int i = 0; i < s.problem->layout.numStates(); ++i)
-    EXPECT_NEAR(z0[size_t(i)], s.problem->initial_state[size_t(i)], 1e-9)
-        << s.problem->layout.componentName(i);
+  plan.result = s.solver->solve(*nlp, nullptr);
+  plan.violation = nlp->maxViolation(plan.result.solution.x.data());
   plan.mass = s.resources.get<RobotResource>("robot", "test")->mass();
   const VariableLayout& L = s.problem->layout;
   for (int i = 0; i < L.knotSize(); ++i) plan.table.names.push_back(L.componentName(i));
@@ -75,9 +44,9 @@ Plan solveFirstHorizon() {
     plan.table.time.push_back(nlp->knotTime(plan.result.solution.x.data(), k));
     plan.table.rows.push_back(z);
   }
-  std::cout << "lynx first plan: " << solveStatusName(plan.result.status) << " after " << held
-            << " held MPC iterations, " << plan.result.iterations << " Ipopt iterations, "
-            << plan.result.solve_time_s << " s\n";
+  std::cout << "lynx first horizon: " << solveStatusName(plan.result.status) << ", "
+            << plan.result.iterations << " Ipopt iterations, " << plan.result.solve_time_s
+            << " s\n";
   return plan;
 }
 

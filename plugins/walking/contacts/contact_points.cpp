@@ -132,7 +132,12 @@ class ContactPoints final : public ProblemComponent {
       normals.emplace_back(R[2].value, R[5].value, R[8].value);
       p0_.push_back(pos);
     }
-    f0_ = restingForces(ik.com, normals);
+    if (p.getString("initial_forces") == "at_rest") {
+      f0_ = restingForces(ik.com, normals);
+    } else {
+      const double share = robot_->weight() / static_cast<double>(points_.size());
+      for (const Eigen::Vector3d& normal : normals) f0_.push_back(share * normal);
+    }
   }
 
   void declareVariables(VariableLayout& layout) override {

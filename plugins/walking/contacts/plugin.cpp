@@ -93,6 +93,15 @@ Schema contactPointsSchema() {
                    "foot in stance, where its bound rows are inactive (needs eps > 0). Tasks on "
                    "u_p then act on the velocity itself")
       .choices({"gated_control", "bounded_velocity"})
+      .withDefault("initial_forces", ParamType::String, "equal_share",
+                   "the contact forces of the initial state: equal_share (the weight shared "
+                   "equally, along each point's normal; the robot is at rest only if its CoM is "
+                   "above the points' centroid on level ground) or at_rest (the least change from "
+                   "an equal vertical share that carries the weight with no moment about the CoM, "
+                   "inside the friction cones; an error names the point when the robot cannot "
+                   "stand). at_rest makes the initial guess a feasible standing plan, as "
+                   "mpc.hold_until_first_plan needs")
+      .choices({"equal_share", "at_rest"})
       .withDefault("K_f", ParamType::Double, "200",
                    "dissipation rate of the normal force away from the surface, u_n = -K_f f_n "
                    "[1/s]")
