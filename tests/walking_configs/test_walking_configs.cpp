@@ -128,6 +128,20 @@ TEST(WalkingConfigs, AtRestForcesMakeTheGuessAFeasibleStandingPlan) {
   }
 }
 
+// Feet whose points all lie 40-50 cm ahead of the soles: the CoM is behind their
+// support and no pushing forces hold the robot at rest.
+TEST(WalkingConfigs, AtRestNamesThePointThatWouldHaveToPull) {
+  try {
+    load(std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml",
+         {"robot.feet.left.rectangle.x=[0.5, 0.4]", "robot.feet.right.rectangle.x=[0.5, 0.4]",
+          "dynamics.1.initial_forces=at_rest"});
+    FAIL() << "a robot that cannot stand was accepted";
+  } catch (const ConfigError& e) {
+    for (const std::string piece : {"contact_points", "would have to pull", "not above"})
+      EXPECT_NE(std::string(e.what()).find(piece), std::string::npos) << e.what();
+  }
+}
+
 TEST(WalkingConfigs, LynxHasThePapersSize) {
   ocelot::Setup s = load(std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml", {});
   EXPECT_EQ(s.problem->layout.numStates(), 87);

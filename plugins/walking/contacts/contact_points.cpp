@@ -330,7 +330,7 @@ class ContactPoints final : public ProblemComponent {
                           "(x = " +
                           std::to_string(com.x()) + ", y = " + std::to_string(com.y()) +
                           ") is not above the contact points' support; change the robot's "
-                          "initial_posture");
+                          "initial_posture or its feet");
       if (tangential > s_.friction * normal)
         throw ConfigError(where + " would need a friction force " + std::to_string(tangential) +
                           " N against a normal force " + std::to_string(normal) +
