@@ -557,7 +557,7 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
   if (const YAML::Node m = root["mpc"]) {
     checkKeys(c, m,
               {"duration", "apply_intervals", "max_iterations", "accept_unconverged_violation",
-               "resume_unconverged", "hold_until_first_plan"},
+               "resume_unconverged", "first_plan_fallback"},
               "mpc");
     s.has_mpc = true;
     if (!m["duration"]) fail(c, m, "mpc: missing key 'duration' (seconds of motion)");
@@ -579,11 +579,17 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
         fail(c, r, "mpc: resume_unconverged must be true or false");
       s.mpc.resume_unconverged = value;
     }
-    if (const YAML::Node r = m["hold_until_first_plan"]) {
-      bool value = false;
-      if (!YAML::convert<bool>::decode(r, value))
-        fail(c, r, "mpc: hold_until_first_plan must be true or false");
-      s.mpc.hold_until_first_plan = value;
+    if (const YAML::Node r = m["first_plan_fallback"]) {
+      const std::string value = r.IsScalar() ? r.as<std::string>() : "";
+      using FirstPlan = MpcSettings::FirstPlanFallback;
+      if (value == "none")
+        s.mpc.first_plan_fallback = FirstPlan::None;
+      else if (value == "rest")
+        s.mpc.first_plan_fallback = FirstPlan::Rest;
+      else if (value == "feasible_iterate")
+        s.mpc.first_plan_fallback = FirstPlan::FeasibleIterate;
+      else
+        fail(c, r, "mpc: first_plan_fallback must be none, rest or feasible_iterate");
     }
   }
   s.problem = problem;

@@ -40,7 +40,7 @@ class Context final : public MpcContext {
   std::map<std::string, std::string> published_;
 };
 
-// The initial guess as a plan that holds the robot still (hold_until_first_plan).
+// The initial guess as a plan that holds the robot still (first_plan_fallback: rest).
 PrimalDual restPlan(TranscribedNlp& nlp) {
   PrimalDual rest;
   rest.x.resize(static_cast<size_t>(nlp.structure().num_variables));
@@ -53,16 +53,16 @@ PrimalDual restPlan(TranscribedNlp& nlp) {
     nlp.knotVector(rest.x.data(), k, z.data());
     for (int i = 0; i < nx; ++i)
       if (std::abs(z[size_t(i)] - z0[size_t(i)]) > tol)
-        throw ConfigError("mpc: hold_until_first_plan needs an initial guess at rest, but state '" +
-                          nlp.problem().layout.componentName(i) + "' moves from " +
-                          std::to_string(z0[size_t(i)]) + " at knot 0 to " +
-                          std::to_string(z[size_t(i)]) + " at knot " + std::to_string(k) +
-                          " (a guess translation, or a moving guess)");
+        throw ConfigError(
+            "mpc: first_plan_fallback: rest needs an initial guess at rest, but state '" +
+            nlp.problem().layout.componentName(i) + "' moves from " +
+            std::to_string(z0[size_t(i)]) + " at knot 0 to " + std::to_string(z[size_t(i)]) +
+            " at knot " + std::to_string(k) + " (a guess translation, or a moving guess)");
   }
   const TranscribedNlp::Violation v = nlp.maxViolation(rest.x.data());
   if (v.value > tol)
     throw ConfigError(
-        "mpc: hold_until_first_plan needs an initial guess that is a feasible rest, "
+        "mpc: first_plan_fallback: rest needs an initial guess that is a feasible rest, "
         "but it violates " +
         v.where + " by " + std::to_string(v.value) + " (more than " + std::to_string(tol) + ")");
   return rest;
@@ -91,9 +91,12 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
   std::vector<std::vector<double>> executed(apply, std::vector<double>(nz));
   std::vector<double> times(apply), x_next(nx), z(nz), residual;
   const std::vector<TranscribedNlp::InitialStateRow> initial_rows = nlp.initialStateRows();
-  PrimalDual rest;  // the held initial guess (hold_until_first_plan)
+  using FirstPlan = MpcSettings::FirstPlanFallback;
+  const bool hold = settings.first_plan_fallback == FirstPlan::Rest;
+  PrimalDual rest;      // the held initial guess (first_plan_fallback: rest)
+  PrimalDual feasible;  // a failed first solve's feasible iterate (feasible_iterate)
   bool have_plan = false;
-  if (settings.hold_until_first_plan) {
+  if (hold) {
     rest = restPlan(nlp);
     fallback = rest;
   }
@@ -126,13 +129,30 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
         !sol.solution.x.empty() &&
         nlp.maxViolation(sol.solution.x.data()).value <= settings.accept_unconverged_violation) {
       rec.applied_unconverged = true;
-    } else if (!solveSucceeded(sol.status) && (have_warm || settings.hold_until_first_plan)) {
+    } else if (!solveSucceeded(sol.status) && (have_warm || hold)) {
       plan = &fallback;
       rec.used_fallback = true;
+    } else if (!solveSucceeded(sol.status) &&
+               settings.first_plan_fallback == FirstPlan::FeasibleIterate) {
+      const bool usable =
+          sol.last_feasible_x.size() == sol.solution.x.size() &&
+          nlp.maxViolation(sol.last_feasible_x.data()).value <= MpcSettings::kFeasibleTolerance;
+      if (!usable) {
+        result.plan_exhausted = true;
+        result.message = "MPC iteration " + std::to_string(it) + ": the solve failed (" +
+                         solveStatusName(sol.status) +
+                         ") with no feasible iterate and there is no plan to fall back on; the "
+                         "run stops (allow the first solve more iterations)";
+        result.iterations.push_back(rec);
+        break;
+      }
+      feasible.x = sol.last_feasible_x;
+      plan = &feasible;
+      rec.applied_unconverged = true;
     }
-    const bool holding = rec.used_fallback && !have_plan && settings.hold_until_first_plan;
+    const bool holding = rec.used_fallback && !have_plan && hold;
     have_plan = have_plan || !rec.used_fallback;
-    const bool resume = rec.used_fallback && settings.resume_unconverged &&
+    const bool resume = (rec.used_fallback || plan == &feasible) && settings.resume_unconverged &&
                         sol.status == SolveStatus::MaxIterations &&
                         sol.solution.x.size() == plan->x.size();
     if (plan->x.empty())

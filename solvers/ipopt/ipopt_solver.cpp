@@ -15,9 +15,12 @@
 #include <malloc.h>
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
 #include <IpIpoptData.hpp>
+#include <IpOrigIpoptNLP.hpp>
 #include <IpRegOptions.hpp>
 #include <IpTNLP.hpp>
+#include <IpTNLPAdapter.hpp>
 #include <IpTimingStatistics.hpp>
 #include <algorithm>
 #include <cerrno>
@@ -323,12 +326,16 @@ class NlpAdapter final : public Ipopt::TNLP {
 
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number, Number, Number, Number,
                              Number, Number, Number, Number, Index, const Ipopt::IpoptData* ip_data,
-                             Ipopt::IpoptCalculatedQuantities*) override {
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     iterations_ = iter;
     if (carry_decrease_ > 0.0 && mode == Ipopt::RegularMode && ip_data)
       carryRegularization(ip_data->info_regu_x());
+    if (mode == Ipopt::RegularMode && ip_data && ip_cq) keepIfFeasible(*ip_data, *ip_cq);
     return !(guard_.threw() || stop_->requested());
   }
+
+  // Ipopt's feasibility tolerance for this solve (constr_viol_tol).
+  void setFeasibilityTolerance(double tol) { feasibility_tol_ = tol; }
 
   const solvers::GuardedEvaluation& evaluations() const { return guard_; }
   int iterations() const { return iterations_; }
@@ -366,6 +373,20 @@ class NlpAdapter final : public Ipopt::TNLP {
   }
   size_t appendedDiagonal() const { return carry_decrease_ > 0.0 ? appended_diagonal_.size() : 0; }
 
+  // Copies the current iterate into result_->last_feasible_x when its unscaled
+  // constraint violation (which Ipopt's convergence test has computed already) is
+  // within constr_viol_tol. Ipopt 3.11 has no GetCurrentIterate: its TNLPAdapter
+  // maps the internal x (free variables) back to the TNLP's, fixed ones included.
+  void keepIfFeasible(const Ipopt::IpoptData& data, Ipopt::IpoptCalculatedQuantities& cq) {
+    if (cq.unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX) > feasibility_tol_) return;
+    auto* orig = dynamic_cast<Ipopt::OrigIpoptNLP*>(Ipopt::GetRawPtr(cq.GetIpoptNLP()));
+    auto* adapter =
+        orig ? dynamic_cast<Ipopt::TNLPAdapter*>(Ipopt::GetRawPtr(orig->nlp())) : nullptr;
+    if (!adapter) return;
+    result_->last_feasible_x.resize(result_->solution.x.size());  // sized once per solve
+    adapter->ResortX(*data.curr()->x(), result_->last_feasible_x.data());
+  }
+
   static void copyOrZero(const std::vector<double>& v, Index size, Number* out) {
     if (static_cast<Index>(v.size()) == size)
       std::copy_n(v.data(), size, out);
@@ -384,6 +405,7 @@ class NlpAdapter final : public Ipopt::TNLP {
   bool finalized_ = false;
   double carry_decrease_ = 0.0;  // 0: Ipopt's own regularization only
   double carried_ = 0.0;         // added to the Hessian diagonal at the next evaluation
+  double feasibility_tol_ = 1e-4;
   std::vector<Index> diagonal_entry_, appended_diagonal_;
 };
 
@@ -536,6 +558,10 @@ class IpoptSolver final : public NlpSolver {
     result.solution.lambda.assign(m, 0.0);
     result.solution.z_lower.assign(n, 0.0);
     result.solution.z_upper.assign(n, 0.0);
+    double feasibility_tol = 1e-4;  // Ipopt's default constr_viol_tol
+    app_->Options()->GetNumericValue("constr_viol_tol", feasibility_tol, "");
+    adapter_->setFeasibilityTolerance(feasibility_tol);
+    result.last_feasible_x.reserve(n);
     const bool carry = carry_ == "always" || (carry_ == "warm_starts" && warm);
     adapter_->bind(nlp, start, warm, exact_hessian_, carry ? carry_decrease_ : 0.0, stop_, result);
 

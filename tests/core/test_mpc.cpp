@@ -306,13 +306,13 @@ TEST(Mpc, ResumeUnconvergedWarmStartsFromTheStoppedIterate) {
   }
 }
 
-// hold_until_first_plan: until a solve succeeds, a failed solve holds the robot
+// first_plan_fallback: rest: until a solve succeeds, a failed solve holds the robot
 // in its initial state (the guess at rest), and with resume_unconverged the
 // stopped search continues unshifted.
 TEST(Mpc, HoldsTheRestPlanUntilTheFirstSolveSucceeds) {
   ocelot::Setup s =
       load("double_integrator_mpc.yaml",
-           {"mpc.duration=0.25", "mpc.hold_until_first_plan=true", "mpc.resume_unconverged=true"});
+           {"mpc.duration=0.25", "mpc.first_plan_fallback=rest", "mpc.resume_unconverged=true"});
   auto nlp = s.transcription->transcribe(s.problem);
   TruncatingSolver solver(s.solver, {0, 1});
   const int pos = s.problem->layout.get("position").offset;
@@ -349,7 +349,7 @@ TEST(Mpc, HoldsTheRestPlanUntilTheFirstSolveSucceeds) {
 // unlike a last good plan.
 TEST(Mpc, HoldingNeverExhaustsAPlan) {
   ocelot::Setup s =
-      load("double_integrator_mpc.yaml", {"mpc.duration=1.5", "mpc.hold_until_first_plan=true"});
+      load("double_integrator_mpc.yaml", {"mpc.duration=1.5", "mpc.first_plan_fallback=rest"});
   auto nlp = s.transcription->transcribe(s.problem);
   std::vector<int> all;
   for (int i = 0; i < 100; ++i) all.push_back(i);
@@ -370,12 +370,13 @@ TEST(Mpc, HoldNeedsAnInitialGuessThatIsAFeasibleRest) {
       {{"bounds.position.initial_guess=[0.5]"}, {"at rest", "position", "knot 1"}},
       // At rest but infeasible: the acceleration guess violates the dynamics.
       {{"bounds.acceleration.initial_guess=[1]"}, {"feasible rest", "violates"}},
-      {{"mpc.hold_until_first_plan=sometimes"}, {"hold_until_first_plan must be true or false"}},
+      {{"mpc.first_plan_fallback=sometimes"},
+       {"first_plan_fallback must be none, rest or feasible_iterate"}},
   };
   for (const Case& c : cases) {
     std::vector<std::string> sets = c.sets;
     sets.push_back("mpc.duration=0.1");
-    if (c.sets[0].rfind("mpc.", 0) != 0) sets.push_back("mpc.hold_until_first_plan=true");
+    if (c.sets[0].rfind("mpc.", 0) != 0) sets.push_back("mpc.first_plan_fallback=rest");
     try {
       ocelot::Setup s = load("double_integrator_mpc.yaml", sets);
       auto nlp = s.transcription->transcribe(s.problem);
@@ -386,6 +387,74 @@ TEST(Mpc, HoldNeedsAnInitialGuessThatIsAFeasibleRest) {
         EXPECT_NE(std::string(e.what()).find(piece), std::string::npos) << e.what();
     }
   }
+}
+
+// first_plan_fallback: feasible_iterate: a failed first solve runs its last
+// feasible iterate (here the converged point the truncation hides), the next
+// solve resumes from the stopped iterate, and without a feasible iterate the run
+// stops and says why.
+TEST(Mpc, AFailedFirstSolveRunsItsLastFeasibleIterate) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml",
+                         {"mpc.duration=0.2", "mpc.first_plan_fallback=feasible_iterate",
+                          "mpc.resume_unconverged=true"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  TruncatingSolver solver(s.solver, {0});
+  std::vector<std::vector<double>> first_knots;
+  auto observer = [&](const std::vector<std::vector<double>>& knots, const std::vector<double>&,
+                      const MpcIterationRecord&, const MpcContext& ctx) {
+    if (first_knots.empty()) {
+      first_knots = knots;
+      std::vector<double> z(knots[0].size());
+      nlp->knotVector(ctx.solution().data(), 1, z.data());
+      first_knots.push_back(z);
+    }
+  };
+  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
+  ASSERT_EQ(r.iterations.size(), 4u) << r.message;
+  EXPECT_FALSE(r.plan_exhausted);
+  EXPECT_TRUE(r.iterations[0].applied_unconverged);
+  EXPECT_FALSE(r.iterations[0].used_fallback);
+  // The applied plan is feasible (not the +0.01 iterate): its initial knot is the state.
+  EXPECT_NEAR(first_knots[0][0], 0.0, 1e-9);
+  // The next start is the stopped iterate, shifted.
+  const std::vector<double> shifted = nlp->shift({solver.iterates[0], {}, {}, {}}, 1).x;
+  ASSERT_EQ(solver.starts[1].size(), shifted.size());
+  double gap = 0;
+  for (size_t i = 0; i < shifted.size(); ++i)
+    gap = std::max(gap, std::abs(solver.starts[1][i] - shifted[i]));
+  EXPECT_LT(gap, 1e-12);
+}
+
+// Reports the iteration limit with no feasible iterate at every call.
+class NeverFeasibleSolver final : public NlpSolver {
+ public:
+  explicit NeverFeasibleSolver(std::shared_ptr<NlpSolver> inner) : inner_(std::move(inner)) {}
+  SolverCapabilities capabilities() const override { return inner_->capabilities(); }
+  SolveResult solve(SparseNlp& nlp, const PrimalDual* start) override {
+    SolveResult r = inner_->solve(nlp, start);
+    r.status = SolveStatus::MaxIterations;
+    r.last_feasible_x.clear();
+    return r;
+  }
+  void requestStop() override { inner_->requestStop(); }
+
+ private:
+  std::shared_ptr<NlpSolver> inner_;
+};
+
+TEST(Mpc, WithoutAFeasibleIterateTheFirstFailureStopsTheRun) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml",
+                         {"mpc.duration=0.2", "mpc.first_plan_fallback=feasible_iterate"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  NeverFeasibleSolver solver(s.solver);
+  int executed = 0;
+  auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
+                      const MpcIterationRecord&, const MpcContext&) { ++executed; };
+  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
+  EXPECT_TRUE(r.plan_exhausted);
+  EXPECT_EQ(executed, 0);
+  ASSERT_EQ(r.iterations.size(), 1u);
+  EXPECT_NE(r.message.find("no feasible iterate"), std::string::npos) << r.message;
 }
 
 TEST(Faults, NaNNamesThePluginAndKnot) {

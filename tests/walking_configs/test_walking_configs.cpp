@@ -90,7 +90,7 @@ TEST(WalkingConfigs, BoundedVelocityKeepsTheStandingFeetsDefectsIndependent) {
 }
 
 // With initial_forces: at_rest the initial guess of a walking config is a feasible
-// standing plan, which mpc.hold_until_first_plan accepts; the equal share turns the
+// standing plan, which mpc.first_plan_fallback: rest accepts; the equal share turns the
 // robot (its CoM is not above the points' centroid), and the driver says so.
 TEST(WalkingConfigs, AtRestForcesMakeTheGuessAFeasibleStandingPlan) {
   std::vector<std::pair<std::string, std::vector<std::string>>> configs = {
@@ -103,7 +103,7 @@ TEST(WalkingConfigs, AtRestForcesMakeTheGuessAFeasibleStandingPlan) {
     for (const std::string forces : {"at_rest", "equal_share"}) {
       std::vector<std::string> sets = base;
       sets.push_back("dynamics.1.initial_forces=" + forces);
-      sets.push_back("mpc.hold_until_first_plan=true");
+      sets.push_back("mpc.first_plan_fallback=rest");
       ocelot::Setup s = load(path, sets);
       auto nlp = s.transcription->transcribe(s.problem);
       std::vector<double> x(nlp->structure().num_variables);

@@ -70,13 +70,20 @@ struct MpcSettings {
   // that a search spread over several bounded iterations is not thrown away.
   // The fallback of the next iteration stays the last good plan.
   bool resume_unconverged = false;
-  // Until a solve succeeds, a failed solve holds the robot in its initial state:
-  // the NLP's initial guess, which must then be at rest (every knot's state the
-  // initial state) and feasible to kRestTolerance. With resume_unconverged, the
-  // stopped search continues unshifted, since the state it started from is held.
-  // A long cold solve can then be bounded like the warm ones (the robot waits).
-  bool hold_until_first_plan = false;
+  // What runs when a solve fails before there is a plan to fall back on:
+  //  - None: the failed solve's own iterate (as with no fallback at all);
+  //  - Rest: until a solve succeeds, the NLP's initial guess, which must then be
+  //    at rest (every knot's state the initial state) and feasible to
+  //    kRestTolerance; with resume_unconverged the stopped search continues
+  //    unshifted, since the state it started from is held (the robot waits);
+  //  - FeasibleIterate: the solve's last iterate within the solver's feasibility
+  //    tolerance (SolveResult::last_feasible_x), checked to kFeasibleTolerance,
+  //    applied like an unconverged plan; without one the run stops and says so.
+  // Either lets a long cold first solve be bounded like the warm ones.
+  enum class FirstPlanFallback { None, Rest, FeasibleIterate };
+  FirstPlanFallback first_plan_fallback = FirstPlanFallback::None;
   static constexpr double kRestTolerance = 1e-6;
+  static constexpr double kFeasibleTolerance = 1e-4;
 };
 
 // Called after each iteration (after the hooks) with the executed knot vectors
@@ -90,6 +97,7 @@ struct MpcResult {
   bool interrupted = false;
   // So many solves in a row failed that the last good plan has no planned knots
   // left to run: the run stops rather than execute held, inconsistent states.
+  // Also set when a failed first solve left no plan at all (feasible_iterate).
   bool plan_exhausted = false;
   std::string message;
 };

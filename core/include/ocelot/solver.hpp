@@ -52,6 +52,10 @@ struct SolveResult {
   // Time in factorisations and solves of the linear (KKT) systems; negative when
   // the solver does not report it.
   double linear_solver_time_s = -1.0;
+  // The last iterate whose constraint violation was within the solver's
+  // feasibility tolerance (empty when none was, or the solver does not track
+  // it). A solve stopped by its limit may still offer a feasible plan.
+  std::vector<double> last_feasible_x;
 };
 
 // Stationarity residual r = grad f + J^T lambda - z_lower + z_upper of a

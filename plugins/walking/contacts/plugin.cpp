@@ -100,7 +100,7 @@ Schema contactPointsSchema() {
                    "an equal vertical share that carries the weight with no moment about the CoM, "
                    "inside the friction cones; an error names the point when the robot cannot "
                    "stand). at_rest makes the initial guess a feasible standing plan, as "
-                   "mpc.hold_until_first_plan needs")
+                   "mpc: first_plan_fallback: rest needs")
       .choices({"equal_share", "at_rest"})
       .withDefault("K_f", ParamType::Double, "200",
                    "dissipation rate of the normal force away from the surface, u_n = -K_f f_n "
