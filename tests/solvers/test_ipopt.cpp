@@ -2,9 +2,11 @@
 // Hessian, interruption.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -169,6 +171,49 @@ TEST_F(IpoptTest, WarmStartReturnsMultipliersAndUsesThem) {
             << describe("hs071 from optimum", again) << "\n";
   EXPECT_TRUE(solveSucceeded(again.status)) << again.message;
   EXPECT_LT(again.iterations, base.iterations);
+}
+
+// The largest bound or constraint violation of `nlp` at x.
+double violation(TestNlp& nlp, const std::vector<double>& x) {
+  std::vector<double> g(static_cast<size_t>(nlp.m()));
+  EXPECT_TRUE(nlp.constraints(x.data(), g.data()));
+  double worst = 0.0;
+  for (int i = 0; i < nlp.m(); ++i)
+    worst = std::max(
+        {worst, nlp.g_lower[size_t(i)] - g[size_t(i)], g[size_t(i)] - nlp.g_upper[size_t(i)]});
+  for (int i = 0; i < nlp.n(); ++i)
+    worst = std::max(
+        {worst, nlp.x_lower[size_t(i)] - x[size_t(i)], x[size_t(i)] - nlp.x_upper[size_t(i)]});
+  return worst;
+}
+
+// A solve keeps its last iterate within constr_viol_tol: at the optimum it is the
+// solution; a solve stopped early may still have one; an infeasible problem has none.
+TEST_F(IpoptTest, KeepsTheLastFeasibleIterate) {
+  // hs071 at its optimum: the kept iterate is the solution (up to Ipopt's 1e-8
+  // bound relaxation, which the returned solution drops).
+  Hs071 hs071;
+  const SolveResult full = makeSolver("ipopt")->solve(hs071, nullptr);
+  ASSERT_TRUE(solveSucceeded(full.status));
+  ASSERT_EQ(full.last_feasible_x.size(), 4u);
+  for (size_t i = 0; i < 4; ++i) EXPECT_NEAR(full.last_feasible_x[i], full.solution.x[i], 1e-6);
+  // A QP with linear rows is feasible after Ipopt's first full step, long before
+  // it converges: a solve stopped early keeps a feasible iterate.
+  ConvexQp qp;
+  int stopped_with_one = 0;
+  for (int limit = 1; limit <= 4; ++limit) {
+    auto bounded = makeSolver(
+        "ipopt", "{options: {constr_viol_tol: 1.0e-6, max_iter: " + std::to_string(limit) + "}}");
+    const SolveResult r = bounded->solve(qp, nullptr);
+    ASSERT_EQ(r.status, SolveStatus::MaxIterations);
+    if (r.last_feasible_x.empty()) continue;
+    ++stopped_with_one;
+    EXPECT_LE(violation(qp, r.last_feasible_x), 1e-6) << "max_iter " << limit;
+  }
+  std::cout << stopped_with_one << " of 4 stopped solves kept a feasible iterate\n";
+  EXPECT_GE(stopped_with_one, 1);
+  InfeasibleNlp infeasible;
+  EXPECT_TRUE(makeSolver("ipopt")->solve(infeasible, nullptr).last_feasible_x.empty());
 }
 
 // Setting one warm-start option keeps the other warm-start defaults.
