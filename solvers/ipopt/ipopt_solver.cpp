@@ -324,13 +324,17 @@ class NlpAdapter final : public Ipopt::TNLP {
     finalized_ = true;
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number, Number, Number, Number,
-                             Number, Number, Number, Number, Index, const Ipopt::IpoptData* ip_data,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number, Number inf_pr, Number,
+                             Number, Number, Number, Number, Number, Index,
+                             const Ipopt::IpoptData* ip_data,
                              Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     iterations_ = iter;
     if (carry_decrease_ > 0.0 && mode == Ipopt::RegularMode && ip_data)
       carryRegularization(ip_data->info_regu_x());
-    if (mode == Ipopt::RegularMode && ip_data && ip_cq) keepIfFeasible(*ip_data, *ip_cq);
+    // inf_pr is the scaled violation; gradient-based scaling only shrinks rows,
+    // so above the tolerance the unscaled one is too, and costs nothing to skip.
+    if (mode == Ipopt::RegularMode && ip_data && ip_cq && inf_pr <= feasibility_tol_)
+      keepIfFeasible(*ip_data, *ip_cq);
     return !(guard_.threw() || stop_->requested());
   }
 
