@@ -125,33 +125,35 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
     }
     // A failed solve does not end the run: continue on the shifted last good plan.
     const PrimalDual* plan = &sol.solution;
+    const bool failed = !solveSucceeded(sol.status);
+    const bool feasible_mode = settings.first_plan_fallback == FirstPlan::FeasibleIterate;
     if (sol.status == SolveStatus::MaxIterations && settings.accept_unconverged_violation >= 0 &&
         !sol.solution.x.empty() &&
         nlp.maxViolation(sol.solution.x.data()).value <= settings.accept_unconverged_violation) {
       rec.applied_unconverged = true;
-    } else if (!solveSucceeded(sol.status) && (have_warm || hold)) {
-      plan = &fallback;
-      rec.used_fallback = true;
-    } else if (!solveSucceeded(sol.status) &&
-               settings.first_plan_fallback == FirstPlan::FeasibleIterate) {
-      const bool usable =
-          sol.last_feasible_x.size() == sol.solution.x.size() &&
-          nlp.maxViolation(sol.last_feasible_x.data()).value <= MpcSettings::kFeasibleTolerance;
-      if (!usable) {
-        result.plan_exhausted = true;
-        result.message = "MPC iteration " + std::to_string(it) + ": the solve failed (" +
-                         solveStatusName(sol.status) +
-                         ") with no feasible iterate and there is no plan to fall back on; the "
-                         "run stops (allow the first solve more iterations)";
-        result.iterations.push_back(rec);
-        break;
-      }
+    } else if (failed && feasible_mode && !have_plan &&
+               sol.last_feasible_x.size() == sol.solution.x.size() &&
+               nlp.maxViolation(sol.last_feasible_x.data()).value <=
+                   MpcSettings::kFeasibleTolerance) {
+      // The freshest feasible plan of the search, until a solve succeeds.
       feasible.x = sol.last_feasible_x;
       plan = &feasible;
       rec.applied_unconverged = true;
+    } else if (failed && (have_warm || hold)) {
+      plan = &fallback;
+      rec.used_fallback = true;
+    } else if (failed && feasible_mode) {
+      result.plan_exhausted = true;
+      result.message = "MPC iteration " + std::to_string(it) + ": the solve failed (" +
+                       solveStatusName(sol.status) +
+                       ") with no feasible iterate and there is no plan to fall back on; the "
+                       "run stops (allow the first solve more iterations)";
+      result.iterations.push_back(rec);
+      break;
     }
     const bool holding = rec.used_fallback && !have_plan && hold;
-    have_plan = have_plan || !rec.used_fallback;
+    // A plan of the solver's own: a converged one, or one accepted unconverged.
+    have_plan = have_plan || (!rec.used_fallback && plan != &feasible);
     const bool resume = (rec.used_fallback || plan == &feasible) && settings.resume_unconverged &&
                         sol.status == SolveStatus::MaxIterations &&
                         sol.solution.x.size() == plan->x.size();

@@ -389,16 +389,16 @@ TEST(Mpc, HoldNeedsAnInitialGuessThatIsAFeasibleRest) {
   }
 }
 
-// first_plan_fallback: feasible_iterate: a failed first solve runs its last
-// feasible iterate (here the converged point the truncation hides), the next
-// solve resumes from the stopped iterate, and without a feasible iterate the run
-// stops and says why.
+// first_plan_fallback: feasible_iterate: until a solve succeeds, a failed solve
+// runs its last feasible iterate (here the converged point the truncation hides),
+// the next solve resumes from the stopped iterate, and without a feasible iterate
+// or any plan the run stops and says why.
 TEST(Mpc, AFailedFirstSolveRunsItsLastFeasibleIterate) {
   ocelot::Setup s = load("double_integrator_mpc.yaml",
                          {"mpc.duration=0.2", "mpc.first_plan_fallback=feasible_iterate",
                           "mpc.resume_unconverged=true"});
   auto nlp = s.transcription->transcribe(s.problem);
-  TruncatingSolver solver(s.solver, {0});
+  TruncatingSolver solver(s.solver, {0, 1});
   std::vector<std::vector<double>> first_knots;
   auto observer = [&](const std::vector<std::vector<double>>& knots, const std::vector<double>&,
                       const MpcIterationRecord&, const MpcContext& ctx) {
@@ -412,8 +412,12 @@ TEST(Mpc, AFailedFirstSolveRunsItsLastFeasibleIterate) {
   MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
   ASSERT_EQ(r.iterations.size(), 4u) << r.message;
   EXPECT_FALSE(r.plan_exhausted);
-  EXPECT_TRUE(r.iterations[0].applied_unconverged);
-  EXPECT_FALSE(r.iterations[0].used_fallback);
+  // Until a solve succeeds each failed one runs its own freshest feasible iterate.
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(r.iterations[size_t(i)].applied_unconverged) << i;
+    EXPECT_FALSE(r.iterations[size_t(i)].used_fallback) << i;
+  }
+  EXPECT_FALSE(r.iterations[2].applied_unconverged);
   // The applied plan is feasible (not the +0.01 iterate): its initial knot is the state.
   EXPECT_NEAR(first_knots[0][0], 0.0, 1e-9);
   // The next start is the stopped iterate, shifted.

@@ -76,9 +76,12 @@ struct MpcSettings {
   //    at rest (every knot's state the initial state) and feasible to
   //    kRestTolerance; with resume_unconverged the stopped search continues
   //    unshifted, since the state it started from is held (the robot waits);
-  //  - FeasibleIterate: the solve's last iterate within the solver's feasibility
-  //    tolerance (SolveResult::last_feasible_x), checked to kFeasibleTolerance,
-  //    applied like an unconverged plan; without one the run stops and says so.
+  //  - FeasibleIterate: until a solve succeeds, the failed solve's last iterate
+  //    within the solver's feasibility tolerance (SolveResult::last_feasible_x),
+  //    checked to kFeasibleTolerance and applied like an unconverged plan; a
+  //    solve without one falls back on the last applied plan, and with none at
+  //    all the run stops and says so. With resume_unconverged the search goes
+  //    on from the stopped iterate while the robot runs its freshest feasible plan.
   // Either lets a long cold first solve be bounded like the warm ones.
   enum class FirstPlanFallback { None, Rest, FeasibleIterate };
   FirstPlanFallback first_plan_fallback = FirstPlanFallback::None;
