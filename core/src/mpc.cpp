@@ -94,7 +94,7 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
   using FirstPlan = MpcSettings::FirstPlanFallback;
   const bool hold = settings.first_plan_fallback == FirstPlan::Rest;
   PrimalDual rest;      // the held initial guess (first_plan_fallback: rest)
-  PrimalDual feasible;  // a failed first solve's feasible iterate (feasible_iterate)
+  PrimalDual feasible;  // a failed solve's feasible iterate (feasible_iterate, before a plan)
   bool have_plan = false;
   if (hold) {
     rest = restPlan(nlp);
