@@ -142,12 +142,15 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
     } else if (failed && (have_warm || hold)) {
       plan = &fallback;
       rec.used_fallback = true;
-    } else if (failed && feasible_mode) {
+    } else if (failed) {
+      // Nothing to run: the failed iterate may violate the dynamics.
       result.plan_exhausted = true;
-      result.message = "MPC iteration " + std::to_string(it) + ": the solve failed (" +
-                       solveStatusName(sol.status) +
-                       ") with no feasible iterate and there is no plan to fall back on; the "
-                       "run stops (allow the first solve more iterations)";
+      result.message =
+          "MPC iteration " + std::to_string(it) + ": the solve failed (" +
+          solveStatusName(sol.status) + ")" + (feasible_mode ? " with no feasible iterate" : "") +
+          " and there is no plan to fall back on; the run stops (allow the first solve more "
+          "iterations" +
+          (feasible_mode ? "" : ", or set mpc.first_plan_fallback: rest or feasible_iterate") + ")";
       result.iterations.push_back(rec);
       break;
     }

@@ -198,6 +198,23 @@ TEST(Mpc, StopsWhenTheLastGoodPlanIsUsedUp) {
   for (size_t i = 1; i < r.iterations.size(); ++i) EXPECT_TRUE(r.iterations[i].used_fallback);
 }
 
+// Without a first-plan fallback a failed first solve has nothing to run: the run
+// stops rather than execute the failed iterate, and says what to set.
+TEST(Mpc, AFailedFirstSolveWithoutAFallbackStopsTheRun) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml", {"mpc.duration=0.5"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  FailingSolver solver(s.solver, {0});
+  int executed = 0;
+  auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
+                      const MpcIterationRecord&, const MpcContext&) { ++executed; };
+  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
+  EXPECT_TRUE(r.plan_exhausted);
+  EXPECT_EQ(executed, 0);
+  ASSERT_EQ(r.iterations.size(), 1u);
+  EXPECT_EQ(r.iterations[0].status, SolveStatus::RestorationFailed);
+  EXPECT_NE(r.message.find("first_plan_fallback"), std::string::npos) << r.message;
+}
+
 // Delegates to a real solver and reports its (converged) result as stopped by
 // the iteration limit at chosen calls.
 class IterationLimitSolver final : public NlpSolver {

@@ -71,7 +71,8 @@ struct MpcSettings {
   // The fallback of the next iteration stays the last good plan.
   bool resume_unconverged = false;
   // What runs when a solve fails before there is a plan to fall back on:
-  //  - None: the failed solve's own iterate (as with no fallback at all);
+  //  - None: nothing; the run stops (plan_exhausted), since the failed iterate
+  //    may violate the dynamics;
   //  - Rest: until a solve succeeds, the NLP's initial guess, which must then be
   //    at rest (every knot's state the initial state) and feasible to
   //    kRestTolerance; with resume_unconverged the stopped search continues
@@ -100,7 +101,7 @@ struct MpcResult {
   bool interrupted = false;
   // So many solves in a row failed that the last good plan has no planned knots
   // left to run: the run stops rather than execute held, inconsistent states.
-  // Also set when a failed first solve left no plan at all (feasible_iterate).
+  // Also set when a failed first solve left no plan at all.
   bool plan_exhausted = false;
   std::string message;
 };
