@@ -75,6 +75,15 @@ class StartRecordingSolver final : public NlpSolver {
   std::shared_ptr<NlpSolver> inner_;
 };
 
+// Runs the driver with the setup's settings and hooks; `executed` counts the
+// iterations whose plan was run.
+MpcResult runCountingExecuted(TranscribedNlp& nlp, NlpSolver& solver, const ocelot::Setup& s,
+                              int& executed) {
+  auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
+                      const MpcIterationRecord&, const MpcContext&) { ++executed; };
+  return runMpc(nlp, solver, s.mpc, s.hooks, observer, nullptr);
+}
+
 }  // namespace
 
 TEST(WarmStart, InitialStateMultipliersAreReSolvedAfterTheShift) {
@@ -185,9 +194,7 @@ TEST(Mpc, StopsWhenTheLastGoodPlanIsUsedUp) {
   for (int i = 1; i < 100; ++i) all.push_back(i);
   FailingSolver solver(s.solver, all);
   int executed = 0;
-  auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
-                      const MpcIterationRecord&, const MpcContext&) { ++executed; };
-  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
+  MpcResult r = runCountingExecuted(*nlp, solver, s, executed);
   EXPECT_TRUE(r.plan_exhausted);
   std::cout << r.message << "\n";
   EXPECT_NE(r.message.find("no planned knots left"), std::string::npos) << r.message;
@@ -205,9 +212,7 @@ TEST(Mpc, AFailedFirstSolveWithoutAFallbackStopsTheRun) {
   auto nlp = s.transcription->transcribe(s.problem);
   FailingSolver solver(s.solver, {0});
   int executed = 0;
-  auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
-                      const MpcIterationRecord&, const MpcContext&) { ++executed; };
-  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
+  MpcResult r = runCountingExecuted(*nlp, solver, s, executed);
   EXPECT_TRUE(r.plan_exhausted);
   EXPECT_EQ(executed, 0);
   ASSERT_EQ(r.iterations.size(), 1u);
@@ -216,15 +221,19 @@ TEST(Mpc, AFailedFirstSolveWithoutAFallbackStopsTheRun) {
 }
 
 // Delegates to a real solver and reports its (converged) result as stopped by
-// the iteration limit at chosen calls.
+// the iteration limit from a chosen call on, optionally without a feasible iterate.
 class IterationLimitSolver final : public NlpSolver {
  public:
-  IterationLimitSolver(std::shared_ptr<NlpSolver> inner, int from_call)
-      : inner_(std::move(inner)), from_call_(from_call) {}
+  IterationLimitSolver(std::shared_ptr<NlpSolver> inner, int from_call,
+                       bool keep_feasible_iterate = true)
+      : inner_(std::move(inner)), from_call_(from_call), keep_feasible_(keep_feasible_iterate) {}
   SolverCapabilities capabilities() const override { return inner_->capabilities(); }
   SolveResult solve(SparseNlp& nlp, const PrimalDual* start) override {
     SolveResult r = inner_->solve(nlp, start);
-    if (calls_++ >= from_call_) r.status = SolveStatus::MaxIterations;
+    if (calls_++ >= from_call_) {
+      r.status = SolveStatus::MaxIterations;
+      if (!keep_feasible_) r.last_feasible_x.clear();
+    }
     return r;
   }
   void requestStop() override { inner_->requestStop(); }
@@ -232,6 +241,7 @@ class IterationLimitSolver final : public NlpSolver {
  private:
   std::shared_ptr<NlpSolver> inner_;
   int from_call_;
+  bool keep_feasible_;
   int calls_ = 0;
 };
 
@@ -446,32 +456,13 @@ TEST(Mpc, AFailedFirstSolveRunsItsLastFeasibleIterate) {
   EXPECT_LT(gap, 1e-12);
 }
 
-// Reports the iteration limit with no feasible iterate at every call.
-class NeverFeasibleSolver final : public NlpSolver {
- public:
-  explicit NeverFeasibleSolver(std::shared_ptr<NlpSolver> inner) : inner_(std::move(inner)) {}
-  SolverCapabilities capabilities() const override { return inner_->capabilities(); }
-  SolveResult solve(SparseNlp& nlp, const PrimalDual* start) override {
-    SolveResult r = inner_->solve(nlp, start);
-    r.status = SolveStatus::MaxIterations;
-    r.last_feasible_x.clear();
-    return r;
-  }
-  void requestStop() override { inner_->requestStop(); }
-
- private:
-  std::shared_ptr<NlpSolver> inner_;
-};
-
 TEST(Mpc, WithoutAFeasibleIterateTheFirstFailureStopsTheRun) {
   ocelot::Setup s = load("double_integrator_mpc.yaml",
                          {"mpc.duration=0.2", "mpc.first_plan_fallback=feasible_iterate"});
   auto nlp = s.transcription->transcribe(s.problem);
-  NeverFeasibleSolver solver(s.solver);
+  IterationLimitSolver solver(s.solver, 0, /*keep_feasible_iterate=*/false);
   int executed = 0;
-  auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
-                      const MpcIterationRecord&, const MpcContext&) { ++executed; };
-  MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
+  MpcResult r = runCountingExecuted(*nlp, solver, s, executed);
   EXPECT_TRUE(r.plan_exhausted);
   EXPECT_EQ(executed, 0);
   ASSERT_EQ(r.iterations.size(), 1u);
