@@ -324,17 +324,16 @@ class NlpAdapter final : public Ipopt::TNLP {
     finalized_ = true;
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number, Number inf_pr, Number,
-                             Number, Number, Number, Number, Number, Index,
-                             const Ipopt::IpoptData* ip_data,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData* ip_data,
                              Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     iterations_ = iter;
     if (carry_decrease_ > 0.0 && mode == Ipopt::RegularMode && ip_data)
       carryRegularization(ip_data->info_regu_x());
-    // inf_pr is the scaled violation; gradient-based scaling only shrinks rows,
-    // so above the tolerance the unscaled one is too, and costs nothing to skip.
-    if (mode == Ipopt::RegularMode && ip_data && ip_cq && inf_pr <= feasibility_tol_)
-      keepIfFeasible(*ip_data, *ip_cq);
+    // Not inf_pr: Ipopt 3.11 passes the scaled violation of its slack
+    // formulation, which counts a slack pushed off its bound as infeasible
+    // (1e-2 at a feasible start) while the NLP's own constraints hold.
+    if (mode == Ipopt::RegularMode && ip_data && ip_cq) keepIfFeasible(*ip_data, *ip_cq);
     return !(guard_.threw() || stop_->requested());
   }
 
@@ -378,8 +377,8 @@ class NlpAdapter final : public Ipopt::TNLP {
   size_t appendedDiagonal() const { return carry_decrease_ > 0.0 ? appended_diagonal_.size() : 0; }
 
   // Copies the current iterate into result_->last_feasible_x when its unscaled
-  // constraint violation (which Ipopt's convergence test has computed already) is
-  // within constr_viol_tol. Ipopt 3.11 has no GetCurrentIterate: its TNLPAdapter
+  // constraint violation (from the constraint values Ipopt has cached) is within
+  // constr_viol_tol. Ipopt 3.11 has no GetCurrentIterate: its TNLPAdapter
   // maps the internal x (free variables) back to the TNLP's, fixed ones included.
   void keepIfFeasible(const Ipopt::IpoptData& data, Ipopt::IpoptCalculatedQuantities& cq) {
     if (cq.unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX) > feasibility_tol_) return;

@@ -214,6 +214,17 @@ TEST_F(IpoptTest, KeepsTheLastFeasibleIterate) {
   EXPECT_GE(stopped_with_one, 1);
   InfeasibleNlp infeasible;
   EXPECT_TRUE(makeSolver("ipopt")->solve(infeasible, nullptr).last_feasible_x.empty());
+  // A feasible start with an active inequality: Ipopt pushes that row's slack off
+  // its bound, so its own (slack) infeasibility is 1e-2 while the NLP's is 0. The
+  // start is still kept.
+  ConvexQp active_start;
+  active_start.x0 = {0.75, 0.75, 1.5};
+  const SolveResult at_start =
+      makeSolver("ipopt", "{options: {max_iter: 0}}")->solve(active_start, nullptr);
+  ASSERT_EQ(at_start.status, SolveStatus::MaxIterations);
+  ASSERT_EQ(at_start.last_feasible_x.size(), 3u);
+  for (size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(at_start.last_feasible_x[i], active_start.x0[i], 1e-12);
 }
 
 // Setting one warm-start option keeps the other warm-start defaults.
