@@ -113,7 +113,10 @@ solver:
   # 100 Ipopt iterations (was 150) keeps every warm-started iteration under 5 s
   # for 10 of 99 solves failed instead of 6-8 (10 s walks, docs/walking.md).
   warm_start_options: {acceptable_iter: 2, max_iter: 100, mu_min: 1.0e-3,
-                       perturb_dec_fact: 0.333333, mumps_permuting_scaling: 0}
+                       perturb_dec_fact: 0.333333, mumps_permuting_scaling: 0,
+                       # And a deadline: 100 warm iterations took up to 8.6 s on a
+                       # slow host (docs/walking.md); whatever the host, none is over 9 s.
+                       max_wall_time: 9.0}
   carry_regularization: warm_starts
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the

@@ -106,10 +106,14 @@ std::vector<std::string> registeredOptionNames(const Ipopt::RegisteredOptions& r
   return names;
 }
 
+// Ipopt 3.14's wall-clock limit, which 3.11 lacks: the plugin enforces it.
+constexpr const char* kWallTimeOption = "max_wall_time";
+
 // Sets every entry of the `options` map on the application, typed as Ipopt
-// registered it. Throws ConfigError naming the key.
+// registered it; `max_wall_time` goes to `max_wall_time_s` instead. Throws
+// ConfigError naming the key.
 void applyOptions(Ipopt::IpoptApplication& app, const Params& params, const std::string& key,
-                  const YAML::Node& options) {
+                  const YAML::Node& options, double& max_wall_time_s) {
   if (!options || options.IsNull()) return;
   if (!options.IsMap())
     params.fail(key,
@@ -119,6 +123,15 @@ void applyOptions(Ipopt::IpoptApplication& app, const Params& params, const std:
   Ipopt::SmartPtr<Ipopt::RegisteredOptions> reg = app.RegOptions();
   for (const auto& item : options) {
     const std::string name = item.first.as<std::string>();
+    if (name == kWallTimeOption) {
+      double v = 0.0;
+      if (!item.second.IsScalar() || !parseNumber(item.second.Scalar(), v) || !(v > 0.0))
+        params.fail(key, std::string(kWallTimeOption) +
+                             " takes a number of seconds above 0 (.inf for no limit), got '" +
+                             (item.second.IsScalar() ? item.second.Scalar() : "a list") + "'");
+      max_wall_time_s = v;
+      continue;
+    }
     const Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt = reg->GetOption(name);
     if (Ipopt::IsNull(opt)) {
       const std::string close = closestMatch(name, registeredOptionNames(*reg));
@@ -195,9 +208,9 @@ void checkRuntimeLibraries(Ipopt::IpoptApplication& app, const Params& params) {
   check("linear_system_scaling", {"none", "slack-based"});
 }
 
-void applyOptions(Ipopt::IpoptApplication& app, const Params& params,
-                  const std::string& key = "options") {
-  applyOptions(app, params, key, params.node(key));
+void applyOptions(Ipopt::IpoptApplication& app, const Params& params, const std::string& key,
+                  double& max_wall_time_s) {
+  applyOptions(app, params, key, params.node(key), max_wall_time_s);
 }
 
 bool userSetOption(const Params& params, const std::string& name) {
@@ -334,11 +347,23 @@ class NlpAdapter final : public Ipopt::TNLP {
     // formulation, which counts a slack pushed off its bound as infeasible
     // (1e-2 at a feasible start) while the NLP's own constraints hold.
     if (mode == Ipopt::RegularMode && ip_data && ip_cq) keepIfFeasible(*ip_data, *ip_cq);
-    return !(guard_.threw() || stop_->requested());
+    if (has_deadline_ && std::chrono::steady_clock::now() > deadline_) timed_out_ = true;
+    return !(guard_.threw() || stop_->requested() || timed_out_);
   }
 
   // Ipopt's feasibility tolerance for this solve (constr_viol_tol).
   void setFeasibilityTolerance(double tol) { feasibility_tol_ = tol; }
+  // Stops the solve after the first iteration that ends `seconds` after `start`.
+  void setWallTimeLimit(std::chrono::steady_clock::time_point start, double seconds) {
+    wall_time_limit_s_ = seconds;
+    has_deadline_ = std::isfinite(seconds);
+    if (has_deadline_)
+      deadline_ = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(seconds));
+    timed_out_ = false;
+  }
+  bool timedOut() const { return timed_out_; }
+  double wallTimeLimit() const { return wall_time_limit_s_; }
 
   const solvers::GuardedEvaluation& evaluations() const { return guard_; }
   int iterations() const { return iterations_; }
@@ -409,6 +434,9 @@ class NlpAdapter final : public Ipopt::TNLP {
   double carry_decrease_ = 0.0;  // 0: Ipopt's own regularization only
   double carried_ = 0.0;         // added to the Hessian diagonal at the next evaluation
   double feasibility_tol_ = 1e-4;
+  bool has_deadline_ = false, timed_out_ = false;
+  double wall_time_limit_s_ = 0.0;
+  std::chrono::steady_clock::time_point deadline_;
   std::vector<Index> diagonal_entry_, appended_diagonal_;
 };
 
@@ -509,7 +537,8 @@ class IpoptSolver final : public NlpSolver {
     o.SetStringValue("hessian_approximation", params.getString("hessian"));
     o.SetStringValue("sb", "yes");             // no banner
     o.SetStringValue("option_file_name", "");  // never read ./ipopt.opt behind the config's back
-    applyOptions(*app_, params);               // `options` override the keys above
+    double wall_time = std::numeric_limits<double>::infinity();
+    applyOptions(*app_, params, "options", wall_time);  // override the keys above
     checkRuntimeLibraries(*app_, params);
     std::string hessian;
     o.GetStringValue("hessian_approximation", hessian, "");
@@ -524,9 +553,11 @@ class IpoptSolver final : public NlpSolver {
     // Options for warm-started solves: the cold set, the warm defaults, then the
     // user's `warm_start_options` on top (setting one key keeps the other defaults).
     cold_options_ = *app_->Options();
-    applyOptions(*app_, params, "warm_start_options", YAML::Load(kWarmStartDefaults));
-    applyOptions(*app_, params, "warm_start_options");
+    cold_wall_time_ = wall_time;
+    applyOptions(*app_, params, "warm_start_options", YAML::Load(kWarmStartDefaults), wall_time);
+    applyOptions(*app_, params, "warm_start_options", wall_time);
     warm_options_ = *app_->Options();
+    warm_wall_time_ = wall_time;
     *app_->Options() = cold_options_;
     adapter_ = new NlpAdapter();
   }
@@ -567,6 +598,7 @@ class IpoptSolver final : public NlpSolver {
     result.last_feasible_x.reserve(n);
     const bool carry = carry_ == "always" || (carry_ == "warm_starts" && warm);
     adapter_->bind(nlp, start, warm, exact_hessian_, carry ? carry_decrease_ : 0.0, stop_, result);
+    adapter_->setWallTimeLimit(t0, warm ? warm_wall_time_ : cold_wall_time_);
 
     Ipopt::ApplicationReturnStatus status;
     try {
@@ -625,6 +657,11 @@ class IpoptSolver final : public NlpSolver {
     if (adapter_->evaluations().threw()) {
       result.status = SolveStatus::EvaluationError;
       msg = "Ipopt stopped: an NLP evaluation threw an " + adapter_->evaluations().lastError();
+    } else if (info.status == SolveStatus::Interrupted && adapter_->timedOut()) {
+      // Like a bound on iterations: the driver may resume from this iterate.
+      result.status = SolveStatus::MaxIterations;
+      msg = "Ipopt stopped at max_wall_time (" + std::to_string(adapter_->wallTimeLimit()) +
+            " s) after " + std::to_string(result.iterations) + " iterations";
     } else if (info.status == SolveStatus::Interrupted) {
       msg = "Ipopt stopped on request (requestStop) after " + std::to_string(result.iterations) +
             " iterations";
@@ -654,6 +691,7 @@ class IpoptSolver final : public NlpSolver {
   std::string carry_;  // carry_regularization: off, warm_starts or always
   double carry_decrease_ = 0.0;
   Ipopt::OptionsList cold_options_, warm_options_;
+  double cold_wall_time_ = 0.0, warm_wall_time_ = 0.0;  // max_wall_time, seconds
   solvers::StopFlag stop_;
 };
 
@@ -691,7 +729,9 @@ Schema ipoptSchema() {
                 "adaptive}; each value is checked against the type and range Ipopt registered. "
                 "These override `hessian` and `print_level`. warm_start_init_point is set per "
                 "solve (yes when the start carries multipliers); set it to 'no' to never warm "
-                "start the duals");
+                "start the duals. max_wall_time (seconds, Ipopt 3.14's name; 3.11 has only "
+                "max_cpu_time) is enforced by the plugin: checked after each iteration, it "
+                "stops the solve as max_iterations does");
   s.withDefault("warm_start_options", ParamType::Map, "{}",
                 std::string("Ipopt options added for warm-started solves only (a start with "
                             "multipliers, e.g. receding-horizon iterations), on top of these "

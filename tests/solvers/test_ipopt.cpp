@@ -227,6 +227,35 @@ TEST_F(IpoptTest, KeepsTheLastFeasibleIterate) {
     EXPECT_NEAR(at_start.last_feasible_x[i], active_start.x0[i], 1e-12);
 }
 
+// max_wall_time (Ipopt 3.14's option, enforced by the plugin on 3.11) stops a
+// solve like max_iter, so the MPC driver can resume it; the warm-start value
+// applies to warm-started solves only.
+TEST_F(IpoptTest, MaxWallTimeStopsTheSolveLikeAnIterationLimit) {
+  Hs071 nlp;
+  auto solver = makeSolver("ipopt", "{warm_start_options: {max_wall_time: 1.0e-9}}");
+  const SolveResult cold = solver->solve(nlp, nullptr);
+  ASSERT_TRUE(solveSucceeded(cold.status)) << cold.message;
+  const SolveResult warm = solver->solve(nlp, &cold.solution);
+  EXPECT_EQ(warm.status, SolveStatus::MaxIterations) << warm.message;
+  EXPECT_NE(warm.message.find("max_wall_time"), std::string::npos) << warm.message;
+  EXPECT_EQ(warm.iterations, 0);
+  ASSERT_EQ(warm.solution.x.size(), cold.solution.x.size());
+  for (size_t i = 0; i < cold.solution.x.size(); ++i)
+    EXPECT_NEAR(warm.solution.x[i], cold.solution.x[i], 1e-6);
+  // Each solve has its own clock, started by the solve (hs071 takes ~10 ms).
+  auto bounded = makeSolver("ipopt", "{options: {max_wall_time: 0.5}}");
+  for (int i = 0; i < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    EXPECT_TRUE(solveSucceeded(bounded->solve(nlp, nullptr).status)) << "solve " << i;
+  }
+  std::string msg = configError("{options: {max_wall_time: -1}}");
+  EXPECT_NE(msg.find("max_wall_time takes a number of seconds above 0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("options"), std::string::npos) << msg;
+  msg = configError("{warm_start_options: {max_wall_time: soon}}");
+  EXPECT_NE(msg.find("'soon'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("warm_start_options"), std::string::npos) << msg;
+}
+
 // Setting one warm-start option keeps the other warm-start defaults.
 TEST_F(IpoptTest, WarmStartOptionsAddToTheWarmDefaults) {
   auto solver = makeSolver(
