@@ -660,7 +660,7 @@ class IpoptSolver final : public NlpSolver {
     } else if (info.status == SolveStatus::Interrupted && adapter_->timedOut()) {
       // Like a bound on iterations: the driver may resume from this iterate.
       result.status = SolveStatus::MaxIterations;
-      msg = "Ipopt stopped at max_wall_time (" + std::to_string(adapter_->wallTimeLimit()) +
+      msg = "Ipopt stopped at max_wall_time (" + solvers::formatNumber(adapter_->wallTimeLimit()) +
             " s) after " + std::to_string(result.iterations) + " iterations";
     } else if (info.status == SolveStatus::Interrupted) {
       msg = "Ipopt stopped on request (requestStop) after " + std::to_string(result.iterations) +
