@@ -93,6 +93,7 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
   const std::vector<TranscribedNlp::InitialStateRow> initial_rows = nlp.initialStateRows();
   using FirstPlan = MpcSettings::FirstPlanFallback;
   const bool hold = settings.first_plan_fallback == FirstPlan::Rest;
+  const bool feasible_mode = settings.first_plan_fallback == FirstPlan::FeasibleIterate;
   PrimalDual rest;      // the held initial guess (first_plan_fallback: rest)
   PrimalDual feasible;  // a failed solve's feasible iterate (feasible_iterate, before a plan)
   bool have_plan = false;
@@ -126,7 +127,6 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
     // A failed solve does not end the run: continue on the shifted last good plan.
     const PrimalDual* plan = &sol.solution;
     const bool failed = !solveSucceeded(sol.status);
-    const bool feasible_mode = settings.first_plan_fallback == FirstPlan::FeasibleIterate;
     if (sol.status == SolveStatus::MaxIterations && settings.accept_unconverged_violation >= 0 &&
         !sol.solution.x.empty() &&
         nlp.maxViolation(sol.solution.x.data()).value <= settings.accept_unconverged_violation) {

@@ -347,7 +347,7 @@ class NlpAdapter final : public Ipopt::TNLP {
     // formulation, which counts a slack pushed off its bound as infeasible
     // (1e-2 at a feasible start) while the NLP's own constraints hold.
     if (mode == Ipopt::RegularMode && ip_data && ip_cq) keepIfFeasible(*ip_data, *ip_cq);
-    if (has_deadline_ && std::chrono::steady_clock::now() > deadline_) timed_out_ = true;
+    if (std::chrono::steady_clock::now() > deadline_) timed_out_ = true;
     return !(guard_.threw() || stop_->requested() || timed_out_);
   }
 
@@ -356,10 +356,10 @@ class NlpAdapter final : public Ipopt::TNLP {
   // Stops the solve after the first iteration that ends `seconds` after `start`.
   void setWallTimeLimit(std::chrono::steady_clock::time_point start, double seconds) {
     wall_time_limit_s_ = seconds;
-    has_deadline_ = std::isfinite(seconds);
-    if (has_deadline_)
-      deadline_ = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                              std::chrono::duration<double>(seconds));
+    deadline_ = std::isfinite(seconds)
+                    ? start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(seconds))
+                    : std::chrono::steady_clock::time_point::max();
     timed_out_ = false;
   }
   bool timedOut() const { return timed_out_; }
@@ -434,9 +434,9 @@ class NlpAdapter final : public Ipopt::TNLP {
   double carry_decrease_ = 0.0;  // 0: Ipopt's own regularization only
   double carried_ = 0.0;         // added to the Hessian diagonal at the next evaluation
   double feasibility_tol_ = 1e-4;
-  bool has_deadline_ = false, timed_out_ = false;
+  bool timed_out_ = false;
   double wall_time_limit_s_ = 0.0;
-  std::chrono::steady_clock::time_point deadline_;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   std::vector<Index> diagonal_entry_, appended_diagonal_;
 };
 
