@@ -26,9 +26,11 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
@@ -346,11 +348,16 @@ class NlpAdapter final : public Ipopt::TNLP {
     // Not inf_pr: Ipopt 3.11 passes the scaled violation of its slack
     // formulation, which counts a slack pushed off its bound as infeasible
     // (1e-2 at a feasible start) while the NLP's own constraints hold.
-    if (mode == Ipopt::RegularMode && ip_data && ip_cq) keepIfFeasible(*ip_data, *ip_cq);
+    if (mode == Ipopt::RegularMode && ip_data && ip_cq) {
+      keepIfFeasible(*ip_data, *ip_cq);
+      if (report_multipliers_ > 0) reportMultipliers(iter, *ip_data, *ip_cq);
+    }
     if (std::chrono::steady_clock::now() > deadline_) timed_out_ = true;
     return !(guard_.threw() || stop_->requested() || timed_out_);
   }
 
+  // Print the `rows` largest multipliers after every iteration (0: off).
+  void setMultiplierReport(int rows) { report_multipliers_ = rows; }
   // Ipopt's feasibility tolerance for this solve (constr_viol_tol).
   void setFeasibilityTolerance(double tol) { feasibility_tol_ = tol; }
   // Stops the solve after the first iteration that ends `seconds` after `start`.
@@ -405,14 +412,50 @@ class NlpAdapter final : public Ipopt::TNLP {
   // constraint violation (from the constraint values Ipopt has cached) is within
   // constr_viol_tol. Ipopt 3.11 has no GetCurrentIterate: its TNLPAdapter
   // maps the internal x (free variables) back to the TNLP's, fixed ones included.
+  // The TNLPAdapter that maps Ipopt's internal vectors back to the NLP's order.
+  static Ipopt::TNLPAdapter* tnlpAdapter(Ipopt::IpoptCalculatedQuantities& cq,
+                                         Ipopt::OrigIpoptNLP** orig_out = nullptr) {
+    auto* orig = dynamic_cast<Ipopt::OrigIpoptNLP*>(Ipopt::GetRawPtr(cq.GetIpoptNLP()));
+    if (orig_out) *orig_out = orig;
+    return orig ? dynamic_cast<Ipopt::TNLPAdapter*>(Ipopt::GetRawPtr(orig->nlp())) : nullptr;
+  }
+
   void keepIfFeasible(const Ipopt::IpoptData& data, Ipopt::IpoptCalculatedQuantities& cq) {
     if (cq.unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX) > feasibility_tol_) return;
-    auto* orig = dynamic_cast<Ipopt::OrigIpoptNLP*>(Ipopt::GetRawPtr(cq.GetIpoptNLP()));
-    auto* adapter =
-        orig ? dynamic_cast<Ipopt::TNLPAdapter*>(Ipopt::GetRawPtr(orig->nlp())) : nullptr;
+    Ipopt::TNLPAdapter* adapter = tnlpAdapter(cq);
     if (!adapter) return;
     result_->last_feasible_x.resize(result_->solution.x.size());  // sized once per solve
     adapter->ResortX(*data.curr()->x(), result_->last_feasible_x.data());
+  }
+
+  // Multipliers that grow without bound mark nearly dependent constraint rows,
+  // the usual cause of tiny steps under large Hessian perturbations; naming the
+  // rows (plugin, knot, row) says which. Unscaled as finalize_solution reports
+  // them. A diagnostic: it allocates while on.
+  void reportMultipliers(Index iter, const Ipopt::IpoptData& data,
+                         Ipopt::IpoptCalculatedQuantities& cq) {
+    Ipopt::OrigIpoptNLP* orig = nullptr;
+    Ipopt::TNLPAdapter* adapter = tnlpAdapter(cq, &orig);
+    const int m = nlp_->structure().num_constraints;
+    if (!adapter || m == 0) return;
+    Ipopt::NLPScalingObject& scaling = *orig->NLP_scaling();
+    const Ipopt::SmartPtr<const Ipopt::Vector> y_c =
+        scaling.apply_vector_scaling_c(data.curr()->y_c());
+    const Ipopt::SmartPtr<const Ipopt::Vector> y_d =
+        scaling.apply_vector_scaling_d(data.curr()->y_d());
+    std::vector<double> lambda(static_cast<size_t>(m));
+    adapter->ResortG(*y_c, *y_d, lambda.data());
+    const double unscale = scaling.unapply_obj_scaling(1.0);
+    for (double& y : lambda) y *= unscale;
+    std::vector<int> rows(static_cast<size_t>(m));
+    std::iota(rows.begin(), rows.end(), 0);
+    const int shown = std::min(report_multipliers_, m);
+    std::partial_sort(rows.begin(), rows.begin() + shown, rows.end(),
+                      [&](int a, int b) { return std::abs(lambda[a]) > std::abs(lambda[b]); });
+    std::printf("ipopt iteration %d, largest multipliers:\n", static_cast<int>(iter));
+    for (int k = 0; k < shown; ++k)
+      std::printf("  %12.4e  %s\n", lambda[rows[k]], nlp_->constraintName(rows[k]).c_str());
+    std::fflush(stdout);
   }
 
   static void copyOrZero(const std::vector<double>& v, Index size, Number* out) {
@@ -436,6 +479,7 @@ class NlpAdapter final : public Ipopt::TNLP {
   double feasibility_tol_ = 1e-4;
   bool timed_out_ = false;
   double wall_time_limit_s_ = 0.0;
+  int report_multipliers_ = 0;
   std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   std::vector<Index> diagonal_entry_, appended_diagonal_;
 };
@@ -560,6 +604,7 @@ class IpoptSolver final : public NlpSolver {
     warm_wall_time_ = wall_time;
     *app_->Options() = cold_options_;
     adapter_ = new NlpAdapter();
+    adapter_->setMultiplierReport(params.getInt("report_multipliers"));
   }
 
   SolverCapabilities capabilities() const override {
@@ -724,6 +769,13 @@ Schema ipoptSchema() {
                 "Factor applied to the carried perturbation after an iteration that needed no "
                 "more (Ipopt's own perturb_dec_fact is 1/3)")
       .range(1e-3, 0.999);
+  s.withDefault("report_multipliers", ParamType::Int, "0",
+                "Diagnostics: after every iteration, print the N constraint rows with the "
+                "largest |multiplier| (the NLP's own, unscaled), each named by its plugin, knot "
+                "and row. Multipliers that grow without bound mark nearly dependent rows, the "
+                "usual cause of tiny steps under large Hessian perturbations (the lg(rg) column "
+                "of print_level 5). 0: off. Allocates while on")
+      .range(0, 1000);
   s.withDefault("options", ParamType::Map, "{}",
                 "Any Ipopt 3.11 option by name, e.g. {tol: 1e-6, max_iter: 500, mu_strategy: "
                 "adaptive}; each value is checked against the type and range Ipopt registered. "

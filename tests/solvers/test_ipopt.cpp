@@ -256,6 +256,52 @@ TEST_F(IpoptTest, MaxWallTimeStopsTheSolveLikeAnIterationLimit) {
   EXPECT_NE(msg.find("warm_start_options"), std::string::npos) << msg;
 }
 
+// report_multipliers prints, after every iteration, the rows with the largest
+// multipliers by name; after the last one they are the solution's multipliers.
+TEST_F(IpoptTest, ReportMultipliersNamesTheRowsWithTheLargest) {
+  ConvexQp qp;  // multipliers 1.5 (row 0, equality), 1.5 (row 1, active), 0 (row 2)
+  // Ipopt's internal multipliers are scaled by the objective factor: the report's are not.
+  testing::internal::CaptureStdout();
+  const SolveResult r =
+      makeSolver("ipopt", "{report_multipliers: 2, options: {obj_scaling_factor: 10}}")
+          ->solve(qp, nullptr);
+  const std::string out = testing::internal::GetCapturedStdout();
+  ASSERT_TRUE(solveSucceeded(r.status)) << r.message;
+  std::istringstream lines(out);
+  std::string line;
+  int reports = 0;
+  std::vector<std::pair<double, std::string>> last;
+  while (std::getline(lines, line)) {
+    if (line.rfind("ipopt iteration ", 0) == 0) {
+      EXPECT_NE(line.find("largest multipliers"), std::string::npos) << line;
+      ++reports;
+      last.clear();
+    } else if (line.rfind("  ", 0) == 0) {
+      std::istringstream row(line);
+      double y = 0;
+      row >> y;
+      std::string name;
+      std::getline(row, name);
+      last.emplace_back(y, name.substr(name.find_first_not_of(' ')));
+    }
+  }
+  EXPECT_EQ(reports, r.iterations + 1) << out;  // iteration 0 too
+  ASSERT_EQ(last.size(), 2u) << out;
+  std::sort(last.begin(), last.end(),
+            [](const auto& a, const auto& b) { return a.second < b.second; });
+  EXPECT_EQ(last[0].second, "convex_qp row 0");
+  EXPECT_EQ(last[1].second, "convex_qp row 1");
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(last[j].first, 1.5, 1e-3);
+    EXPECT_NEAR(last[j].first, r.solution.lambda[j], 1e-4 * 1.5);
+  }
+  // Off by default; a negative count is refused.
+  testing::internal::CaptureStdout();
+  makeSolver("ipopt")->solve(qp, nullptr);
+  EXPECT_EQ(testing::internal::GetCapturedStdout().find("largest multipliers"), std::string::npos);
+  EXPECT_NE(configError("{report_multipliers: -1}").find("report_multipliers"), std::string::npos);
+}
+
 // Setting one warm-start option keeps the other warm-start defaults.
 TEST_F(IpoptTest, WarmStartOptionsAddToTheWarmDefaults) {
   auto solver = makeSolver(
