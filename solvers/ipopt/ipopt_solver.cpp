@@ -408,10 +408,6 @@ class NlpAdapter final : public Ipopt::TNLP {
   }
   size_t appendedDiagonal() const { return carry_decrease_ > 0.0 ? appended_diagonal_.size() : 0; }
 
-  // Copies the current iterate into result_->last_feasible_x when its unscaled
-  // constraint violation (from the constraint values Ipopt has cached) is within
-  // constr_viol_tol. Ipopt 3.11 has no GetCurrentIterate: its TNLPAdapter
-  // maps the internal x (free variables) back to the TNLP's, fixed ones included.
   // The TNLPAdapter that maps Ipopt's internal vectors back to the NLP's order.
   static Ipopt::TNLPAdapter* tnlpAdapter(Ipopt::IpoptCalculatedQuantities& cq,
                                          Ipopt::OrigIpoptNLP** orig_out = nullptr) {
@@ -420,6 +416,10 @@ class NlpAdapter final : public Ipopt::TNLP {
     return orig ? dynamic_cast<Ipopt::TNLPAdapter*>(Ipopt::GetRawPtr(orig->nlp())) : nullptr;
   }
 
+  // Copies the current iterate into result_->last_feasible_x when its unscaled
+  // constraint violation (from the constraint values Ipopt has cached) is within
+  // constr_viol_tol. Ipopt 3.11 has no GetCurrentIterate: its TNLPAdapter
+  // maps the internal x (free variables) back to the TNLP's, fixed ones included.
   void keepIfFeasible(const Ipopt::IpoptData& data, Ipopt::IpoptCalculatedQuantities& cq) {
     if (cq.unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX) > feasibility_tol_) return;
     Ipopt::TNLPAdapter* adapter = tnlpAdapter(cq);
@@ -428,10 +428,10 @@ class NlpAdapter final : public Ipopt::TNLP {
     adapter->ResortX(*data.curr()->x(), result_->last_feasible_x.data());
   }
 
-  // Multipliers that grow without bound mark nearly dependent constraint rows,
-  // the usual cause of tiny steps under large Hessian perturbations; naming the
-  // rows (plugin, knot, row) says which. Unscaled as finalize_solution reports
-  // them. A diagnostic: it allocates while on.
+  // Multipliers that grow without bound mark nearly dependent rows, or rows whose
+  // gradient vanishes where they are active: the usual cause of tiny steps under
+  // large Hessian perturbations. Naming the rows (plugin, knot, row) says which.
+  // Unscaled as finalize_solution reports them. A diagnostic: it allocates.
   void reportMultipliers(Index iter, const Ipopt::IpoptData& data,
                          Ipopt::IpoptCalculatedQuantities& cq) {
     Ipopt::OrigIpoptNLP* orig = nullptr;
@@ -772,9 +772,10 @@ Schema ipoptSchema() {
   s.withDefault("report_multipliers", ParamType::Int, "0",
                 "Diagnostics: after every iteration, print the N constraint rows with the "
                 "largest |multiplier| (the NLP's own, unscaled), each named by its plugin, knot "
-                "and row. Multipliers that grow without bound mark nearly dependent rows, the "
-                "usual cause of tiny steps under large Hessian perturbations (the lg(rg) column "
-                "of print_level 5). 0: off. Allocates while on")
+                "and row. Multipliers that grow without bound mark nearly dependent rows, or "
+                "rows whose gradient vanishes where they are active: the usual cause of tiny "
+                "steps under large Hessian perturbations (the lg(rg) column of print_level 5). "
+                "0: off. Allocates while on")
       .range(0, 1000);
   s.withDefault("options", ParamType::Map, "{}",
                 "Any Ipopt 3.11 option by name, e.g. {tol: 1e-6, max_iter: 500, mu_strategy: "
