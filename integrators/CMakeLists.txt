@@ -10,7 +10,7 @@ target_include_directories(ocelot_integrator_common PUBLIC ${CMAKE_CURRENT_SOURC
 set_target_properties(ocelot_integrator_common PROPERTIES
   POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-foreach(dir euler rk4 trapezoidal cvodes)
+foreach(dir euler rk4 trapezoidal theta cvodes)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,6 +1,6 @@
 # Integrator plugin tests. The plugins are loaded through the core's
 # PluginRegistry from the build's plugin directory (the real loading path).
-set(integrator_plugins ocelot_euler ocelot_rk4 ocelot_trapezoidal)
+set(integrator_plugins ocelot_euler ocelot_rk4 ocelot_trapezoidal ocelot_theta)
 if(TARGET ocelot_cvodes)
   list(APPEND integrator_plugins ocelot_cvodes)
 endif()
@@ -12,7 +12,8 @@ target_compile_definitions(ocelot_integrator_test_support PUBLIC
   $<$<TARGET_EXISTS:ocelot_cvodes>:OCELOT_TEST_HAVE_CVODES>)
 add_dependencies(ocelot_integrator_test_support ${integrator_plugins})
 
-add_executable(test_integrators test_derivatives.cpp test_accuracy.cpp test_structure.cpp)
+add_executable(test_integrators test_derivatives.cpp test_accuracy.cpp test_structure.cpp
+  test_theta.cpp)
 target_link_libraries(test_integrators PRIVATE ocelot_integrator_test_support GTest::gtest_main)
 gtest_discover_tests(test_integrators DISCOVERY_TIMEOUT 60)
 

@@ -17,7 +17,7 @@ namespace ocelot::test {
 PluginRegistry& integratorRegistry() {
   static PluginRegistry* registry = [] {
     auto* r = new PluginRegistry();
-    for (const char* name : {"euler", "rk4", "trapezoidal"})
+    for (const char* name : {"euler", "rk4", "trapezoidal", "theta"})
       r->loadLibrary(std::string(OCELOT_BUILD_PLUGIN_DIR) + "/libocelot_" + name + ".so");
 #ifdef OCELOT_TEST_HAVE_CVODES
     r->loadLibrary(std::string(OCELOT_BUILD_PLUGIN_DIR) + "/libocelot_cvodes.so");

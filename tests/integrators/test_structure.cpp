@@ -19,7 +19,8 @@ namespace {
 TEST(Registry, EveryIntegratorPluginIsLoaded) {
   std::set<std::string> names;
   for (const std::string& n : integratorNames()) names.insert(n);
-  for (const char* expected : {"euler", "rk4", "trapezoidal"}) EXPECT_EQ(names.count(expected), 1u);
+  for (const char* expected : {"euler", "rk4", "trapezoidal", "theta"})
+    EXPECT_EQ(names.count(expected), 1u);
 #ifdef OCELOT_TEST_HAVE_CVODES
   EXPECT_EQ(names.count("cvodes"), 1u);
 #endif
