@@ -2,8 +2,8 @@
 //   d = x1 - x0 - h ((1 - theta) f(x0, u0, p, t0) + theta f(x1, u1, p, t1)).
 // theta = 1/2 is the trapezoidal rule (second order); theta = 1 is backward
 // Euler (first order). For x' = -k x the step multiplies x by
-// (1 - (1 - theta) k h) / (1 + theta k h): above 1/2 a stiff decay no longer
-// alternates in sign, and at 1 it is monotone for every k h (L-stable).
+// (1 - (1 - theta) k h) / (1 + theta k h): a stiff decay alternates in sign while
+// (1 - theta) k h > 1, and at theta = 1 it is monotone for every k h (L-stable).
 #include <memory>
 
 #include "../common/example_config.hpp"
