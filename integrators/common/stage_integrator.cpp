@@ -14,6 +14,15 @@ double StageScheme::coupling(int j, int l) const {
   return a[j][l];
 }
 
+StageScheme thetaScheme(std::string name, double theta) {
+  StageScheme s;
+  s.name = std::move(name);
+  s.c = {0.0, 1.0};
+  s.from_x1 = {false, true};
+  s.b = {1.0 - theta, theta};
+  return s;
+}
+
 void StageScheme::validate() const {
   const auto n = c.size();
   if (n == 0) throw Error("integrator '" + name + "': a scheme needs at least one stage");

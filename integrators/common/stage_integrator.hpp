@@ -45,6 +45,10 @@ struct StageScheme {
   void validate() const;
 };
 
+// The theta method, d = x1 - x0 - h ((1 - theta) f(z0) + theta f(z1)): two
+// uncoupled stages at the knots (theta 1/2 is the trapezoidal rule).
+StageScheme thetaScheme(std::string name, double theta);
+
 class StageIntegrator final : public Integrator {
  public:
   explicit StageIntegrator(StageScheme scheme);

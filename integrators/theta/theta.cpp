@@ -10,17 +10,6 @@
 #include "../common/stage_integrator.hpp"
 #include "ocelot/plugin.hpp"
 
-namespace {
-ocelot::integrators::StageScheme thetaScheme(double theta) {
-  ocelot::integrators::StageScheme s;
-  s.name = "theta";
-  s.c = {0.0, 1.0};
-  s.from_x1 = {false, true};
-  s.b = {1.0 - theta, theta};
-  return s;
-}
-}  // namespace
-
 OCELOT_PLUGIN(registrar) {
   registrar.addIntegrator(
       "theta",
@@ -33,7 +22,7 @@ OCELOT_PLUGIN(registrar) {
           .range(0.5, 1.0),
       [](const ocelot::BuildContext&, const ocelot::Params& p) {
         return std::make_shared<ocelot::integrators::StageIntegrator>(
-            thetaScheme(p.getDouble("theta")));
+            ocelot::integrators::thetaScheme("theta", p.getDouble("theta")));
       },
       ocelot::integrators::exampleConfig("theta", true));
 }

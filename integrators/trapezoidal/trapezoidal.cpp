@@ -6,24 +6,14 @@
 #include "../common/stage_integrator.hpp"
 #include "ocelot/plugin.hpp"
 
-namespace {
-ocelot::integrators::StageScheme trapezoidalScheme() {
-  ocelot::integrators::StageScheme s;
-  s.name = "trapezoidal";
-  s.c = {0.0, 1.0};
-  s.from_x1 = {false, true};
-  s.b = {0.5, 0.5};
-  return s;
-}
-}  // namespace
-
 OCELOT_PLUGIN(registrar) {
   registrar.addIntegrator(
       "trapezoidal",
       "Implicit trapezoidal rule, second order, the defect of both knots' dynamics (the paper's)",
       ocelot::Schema{},
       [](const ocelot::BuildContext&, const ocelot::Params&) {
-        return std::make_shared<ocelot::integrators::StageIntegrator>(trapezoidalScheme());
+        return std::make_shared<ocelot::integrators::StageIntegrator>(
+            ocelot::integrators::thetaScheme("trapezoidal", 0.5));
       },
       ocelot::integrators::exampleConfig("trapezoidal", true));
 }
