@@ -95,7 +95,16 @@ solver:
             # Ipopt shrinks them by perturb_dec_fact per iteration, and 0.1 instead
             # of 1/3 shortens the tail of tiny steps (lynx: 492 -> 271 iterations,
             # 52 -> 31 s). Warm starts keep 1/3 (below).
-            perturb_dec_fact: 0.1}
+            perturb_dec_fact: 0.1,
+            # The first horizon, 2026-12-17: MUMPS without its maximum-transversal
+            # permutation (KKT factors 30% smaller, every solve), the carried
+            # perturbation (carry_regularization, below), a scaled-up objective and
+            # the multiplier step that minimises the dual infeasibility. Either half
+            # alone sent the solve elsewhere (standing, or 300-1,000 iterations).
+            # Lynx: 271 -> 152 iterations to the same plan, 0.17 -> 0.057 s each,
+            # 45 -> 8.6-10.1 s (docs/walking.md). The warm starts reset the last two.
+            mumps_permuting_scaling: 0, obj_scaling_factor: 10,
+            alpha_for_y: min-dual-infeas}
   # Receding-horizon iterations: two acceptable iterates in a row end a solve,
   # and a solve is bounded; the driver then runs the fallback plan and resumes
   # the search from the stopped iterate (mpc.resume_unconverged). A barrier
@@ -106,18 +115,15 @@ solver:
   # of 1e-5, 1.62 s with 1e-4, 1.22 s with 1e-3 (20 warm-start Ipopt
   # iterations); 3e-3 failed more solves, and with 1e-2 (above compl_inf_tol
   # and acceptable_compl_inf_tol) no solve converged (docs/walking.md).
-  # mumps_permuting_scaling 0 (no MC64 matching before the ordering) gives
-  # KKT factors with 30% fewer entries, factorised in 21 ms instead of 36 (lynx): a warm
-  # Ipopt iteration costs 0.045 s instead of 0.065 s. The first horizon keeps
-  # MUMPS's automatic choice (7): with 0 it converged to standing. A bound of
-  # 100 Ipopt iterations (was 150) keeps every warm-started iteration under 5 s
-  # for 10 of 99 solves failed instead of 6-8 (10 s walks, docs/walking.md).
+  # A bound of 100 Ipopt iterations (was 150) keeps every warm-started iteration
+  # under 5 s for 10 of 99 solves failed instead of 6-8 (10 s walks,
+  # docs/walking.md).
   warm_start_options: {acceptable_iter: 2, max_iter: 100, mu_min: 1.0e-3,
-                       perturb_dec_fact: 0.333333, mumps_permuting_scaling: 0,
+                       perturb_dec_fact: 0.333333, obj_scaling_factor: 1, alpha_for_y: primal,
                        # And a deadline: 100 warm iterations took up to 8.6 s on a
                        # slow host (docs/walking.md); whatever the host, none is over 9 s.
                        max_wall_time: 9.0}
-  carry_regularization: warm_starts
+  carry_regularization: always
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the
 # next. The step state machine moves the centroid reference 10 cm each time the
