@@ -101,8 +101,9 @@ solver:
             # The first horizon, 2026-12-17: MUMPS without its maximum-transversal
             # permutation (KKT factors 30% smaller, every solve), the carried
             # perturbation (carry_regularization, below), a scaled-up objective and
-            # the multiplier step that minimises the dual infeasibility. Either half
-            # alone sent the solve elsewhere (standing, or 300-1,000 iterations).
+            # the multiplier step that minimises the dual infeasibility. The first
+            # two alone took 986-1,056 iterations; the last two alone 167-188 at
+            # 0.14 s each, and iCub's walk from that plan failed.
             # iCub, with carry_regularization_decrease 0.1: 374 -> 150 iterations,
             # 54 -> 8.6-9.6 s (docs/walking.md). The warm starts reset the last two.
             mumps_permuting_scaling: 0, obj_scaling_factor: 10,
@@ -119,15 +120,18 @@ solver:
   # with the carried perturbation too (18 warm-start Ipopt iterations at 0.068
   # s; with the floor at 1e-5 the carried perturbation had left the fourth
   # step in the air at 10 s) (docs/walking.md).
-  # A bound of 100 Ipopt iterations (was 150) keeps every warm-started iteration
-  # under 5 s for 10 of 99 solves failed instead of 6-8 (10 s walks,
-  # docs/walking.md).
+  # mumps_permuting_scaling 0 (above) makes a warm Ipopt iteration 0.045 s
+  # instead of 0.068 s. A bound of 100 Ipopt iterations (was 150) keeps every
+  # warm-started iteration under 5 s for 10 of 99 solves failed instead of 6-8
+  # (10 s walks, docs/walking.md).
   warm_start_options: {acceptable_iter: 1, max_iter: 100, mu_min: 1.0e-3,
                        perturb_dec_fact: 0.333333, obj_scaling_factor: 1, alpha_for_y: primal,
                        # And a deadline: 100 warm iterations took up to 8.6 s on a
                        # slow host (docs/walking.md); whatever the host, none is over 9 s.
                        max_wall_time: 9.0}
   carry_regularization: always
+  # 0.1 instead of 1/3 for the first horizon (362 -> 150 iterations); the warm
+  # starts use it too (the 10 s walk in docs/walking.md is measured with it).
   carry_regularization_decrease: 0.1
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the

@@ -99,8 +99,9 @@ solver:
             # The first horizon, 2026-12-17: MUMPS without its maximum-transversal
             # permutation (KKT factors 30% smaller, every solve), the carried
             # perturbation (carry_regularization, below), a scaled-up objective and
-            # the multiplier step that minimises the dual infeasibility. Either half
-            # alone sent the solve elsewhere (standing, or 300-1,000 iterations).
+            # the multiplier step that minimises the dual infeasibility. The first
+            # two alone took 986-1,056 iterations; the last two alone 167-188 at
+            # 0.14 s each, and iCub's walk from that plan failed.
             # Lynx: 271 -> 152 iterations to the same plan, 0.17 -> 0.057 s each,
             # 45 -> 8.6-10.1 s (docs/walking.md). The warm starts reset the last two.
             mumps_permuting_scaling: 0, obj_scaling_factor: 10,
@@ -115,9 +116,10 @@ solver:
   # of 1e-5, 1.62 s with 1e-4, 1.22 s with 1e-3 (20 warm-start Ipopt
   # iterations); 3e-3 failed more solves, and with 1e-2 (above compl_inf_tol
   # and acceptable_compl_inf_tol) no solve converged (docs/walking.md).
-  # A bound of 100 Ipopt iterations (was 150) keeps every warm-started iteration
-  # under 5 s for 10 of 99 solves failed instead of 6-8 (10 s walks,
-  # docs/walking.md).
+  # mumps_permuting_scaling 0 (above) makes a warm Ipopt iteration 0.045 s
+  # instead of 0.068 s. A bound of 100 Ipopt iterations (was 150) keeps every
+  # warm-started iteration under 5 s for 10 of 99 solves failed instead of 6-8
+  # (10 s walks, docs/walking.md).
   warm_start_options: {acceptable_iter: 2, max_iter: 100, mu_min: 1.0e-3,
                        perturb_dec_fact: 0.333333, obj_scaling_factor: 1, alpha_for_y: primal,
                        # And a deadline: 100 warm iterations took up to 8.6 s on a
