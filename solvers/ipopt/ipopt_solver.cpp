@@ -37,6 +37,7 @@
 
 #include "common/example_config.hpp"
 #include "common/solver_support.hpp"
+#include "mumps_analysis_reuse.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/params.hpp"
 #include "ocelot/plugin.hpp"
@@ -572,7 +573,8 @@ class IpoptSolver final : public NlpSolver {
   explicit IpoptSolver(const Params& params)
       : context_(params.context()),
         carry_(params.getString("carry_regularization")),
-        carry_decrease_(params.getDouble("carry_regularization_decrease")) {
+        carry_decrease_(params.getDouble("carry_regularization_decrease")),
+        reuse_analysis_(params.getString("reuse_analysis")) {
     if (params.getBool("retain_memory")) retainAllocatorMemory();
     setOrderingThreads(params.getInt("ordering_threads"));
     app_ = new Ipopt::IpoptApplication();
@@ -647,7 +649,17 @@ class IpoptSolver final : public NlpSolver {
 
     Ipopt::ApplicationReturnStatus status;
     try {
-      status = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(adapter_)));
+      // Ipopt's objects, and with them MUMPS's instance whose analysis the
+      // plugin keeps, survive only a re-optimisation. It re-reads the options,
+      // the structure and the NLP scaling as a first solve does (measured: the
+      // same trajectory to the byte when MUMPS re-analyses).
+      const bool keep = reuse_analysis_ == "always" || (reuse_analysis_ == "warm_starts" && warm);
+      const bool again = keep && previous_.matches(nlp);
+      previous_.nlp = nullptr;
+      const ipopt::MumpsAnalysisReuse keep_analysis(keep);
+      const Ipopt::SmartPtr<Ipopt::TNLP> tnlp(GetRawPtr(adapter_));
+      status = again ? app_->ReOptimizeTNLP(tnlp) : app_->OptimizeTNLP(tnlp);
+      if (adapter_->finalized()) previous_.remember(nlp);
     } catch (const std::exception& e) {
       status = Ipopt::NonIpopt_Exception_Thrown;
       result.message = std::string("exception: ") + e.what();
@@ -738,6 +750,31 @@ class IpoptSolver final : public NlpSolver {
   Ipopt::OptionsList cold_options_, warm_options_;
   double cold_wall_time_ = 0.0, warm_wall_time_ = 0.0;  // max_wall_time, seconds
   solvers::StopFlag stop_;
+  // The NLP and sparsity of the last solve that ran Ipopt's algorithm to its
+  // end: a solve of the same may re-optimise. Copied into the same buffers.
+  struct SolvedStructure {
+    void remember(const SparseNlp& solved) {
+      const NlpStructure& s = solved.structure();
+      nlp = &solved;
+      structure.num_variables = s.num_variables;
+      structure.num_constraints = s.num_constraints;
+      structure.jac_rows.assign(s.jac_rows.begin(), s.jac_rows.end());
+      structure.jac_cols.assign(s.jac_cols.begin(), s.jac_cols.end());
+      structure.hess_rows.assign(s.hess_rows.begin(), s.hess_rows.end());
+      structure.hess_cols.assign(s.hess_cols.begin(), s.hess_cols.end());
+    }
+    bool matches(const SparseNlp& other) const {
+      const NlpStructure& s = other.structure();
+      return nlp == &other && s.num_variables == structure.num_variables &&
+             s.num_constraints == structure.num_constraints && s.jac_rows == structure.jac_rows &&
+             s.jac_cols == structure.jac_cols && s.hess_rows == structure.hess_rows &&
+             s.hess_cols == structure.hess_cols;
+    }
+    const SparseNlp* nlp = nullptr;  // null: no solve to re-optimise
+    NlpStructure structure;
+  };
+  std::string reuse_analysis_;  // reuse_analysis: off, warm_starts or always
+  SolvedStructure previous_;
 };
 
 Schema ipoptSchema() {
@@ -769,6 +806,15 @@ Schema ipoptSchema() {
                 "Factor applied to the carried perturbation after an iteration that needed no "
                 "more (Ipopt's own perturb_dec_fact is 1/3)")
       .range(1e-3, 0.999);
+  s.withDefault("reuse_analysis", ParamType::String, "warm_starts",
+                "Keep MUMPS's analysis (ordering, symbolic factorisation) from one solve to the "
+                "next of the same NLP with the same sparsity, when the analysis reads the "
+                "pattern only (mumps_permuting_scaling 0, mumps_scaling not 77): off, "
+                "warm_starts (from the first solve started from multipliers on, e.g. "
+                "receding-horizon iterations) or always. Ipopt 3.11 redoes it at every solve: "
+                "~0.15 s of a 1 s walking iteration. SCOTCH orders the same pattern a little "
+                "differently at each analysis, so keeping one changes the rounding of the steps")
+      .choices({"off", "warm_starts", "always"});
   s.withDefault("report_multipliers", ParamType::Int, "0",
                 "Diagnostics: after every iteration, print the N constraint rows with the "
                 "largest |multiplier| (the NLP's own, unscaled), each named by its plugin, knot "

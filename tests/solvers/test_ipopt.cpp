@@ -1,5 +1,6 @@
 // Tests specific to the `ipopt` solver plugin: option typing, limited-memory
 // Hessian, interruption.
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -458,6 +459,93 @@ TEST_F(IpoptTest, CarriedRegularizationKeepsTheSolutionAndSparesIpoptsOwn) {
   EXPECT_EQ(cold_with_warm_only, plain) << "warm_starts must leave a cold solve alone";
   ASSERT_GE(warm_plain, 3) << "the warm start must make Ipopt perturb its Hessian";
   EXPECT_LT(warm_carried, warm_plain);
+}
+
+// MUMPS analyses run and skipped in this process so far, from the ipopt plugin.
+struct AnalysisCounts {
+  long analysed = 0, reused = 0;
+};
+AnalysisCounts mumpsAnalyses() {
+  using Counter = void (*)(long*, long*);
+  static const Counter counter = [] {
+    void* plugin = dlopen(OCELOT_BUILD_PLUGIN_DIR "/libocelot_ipopt.so", RTLD_NOW | RTLD_NOLOAD);
+    return plugin ? reinterpret_cast<Counter>(dlsym(plugin, "ocelot_ipopt_mumps_analysis_counts"))
+                  : nullptr;
+  }();
+  AnalysisCounts c;
+  if (counter) counter(&c.analysed, &c.reused);
+  return c;
+}
+
+TEST_F(IpoptTest, ReusesMumpsAnalysisOfAnUnchangedPattern) {
+  // Solves `first` cold, then `second`: the same NLP twice warm-started from the
+  // first solution with x pushed away, or another NLP cold. Returns the MUMPS
+  // analyses run and kept meanwhile.
+  const auto run = [](const std::string& yaml, TestNlp& first, TestNlp& second) {
+    auto solver = makeSolver("ipopt", yaml);
+    const AnalysisCounts before = mumpsAnalyses();
+    const SolveResult a = solver->solve(first, nullptr);
+    expectOptimum(first, a);
+    if (&second == &first) {
+      PrimalDual start = a.solution;
+      for (double& x : start.x) x += 0.3;
+      for (int warm = 0; warm < 2; ++warm) expectOptimum(first, solver->solve(first, &start));
+    } else {
+      expectOptimum(second, solver->solve(second, nullptr));
+    }
+    const AnalysisCounts after = mumpsAnalyses();
+    std::cout << yaml << (&second == &first ? ", cold + 2 warm" : ", then another NLP") << ": "
+              << after.analysed - before.analysed << " analysed, " << after.reused - before.reused
+              << " reused\n";
+    return AnalysisCounts{after.analysed - before.analysed, after.reused - before.reused};
+  };
+  // No permutation or scaling that MUMPS would choose from the values.
+  const std::string pattern_only = "{options: {mumps_permuting_scaling: 0, mumps_scaling: 0}";
+  Hs071 hs071, other_hs071;
+  const AnalysisCounts always = run(pattern_only + ", reuse_analysis: always}", hs071, hs071);
+  ASSERT_GE(always.analysed, 1) << "Ipopt's MUMPS calls do not reach the plugin";
+  EXPECT_EQ(always.analysed, 1);
+  EXPECT_EQ(always.reused, 2);
+  // By default the analysis is kept from the first warm start on.
+  const AnalysisCounts by_default = run(pattern_only + "}", hs071, hs071);
+  EXPECT_EQ(by_default.analysed, 2);
+  EXPECT_EQ(by_default.reused, 1);
+  const AnalysisCounts off = run(pattern_only + ", reuse_analysis: off}", hs071, hs071);
+  EXPECT_EQ(off.analysed, 3);
+  EXPECT_EQ(off.reused, 0);
+  // The automatic permutation (7) reads the matrix values: analysed again.
+  const AnalysisCounts by_values =
+      run("{options: {mumps_permuting_scaling: 7, mumps_scaling: 0}, reuse_analysis: always}",
+          hs071, hs071);
+  EXPECT_EQ(by_values.analysed, 3);
+  EXPECT_EQ(by_values.reused, 0);
+  // Another NLP object, even of the same pattern, is a fresh solve.
+  const AnalysisCounts other = run(pattern_only + ", reuse_analysis: always}", hs071, other_hs071);
+  EXPECT_EQ(other.analysed, 2);
+  EXPECT_EQ(other.reused, 0);
+}
+
+// A solver that keeps Ipopt's objects between solves (to keep MUMPS's analysis)
+// re-optimises; that must take the same steps as a fresh solve from the same start.
+TEST_F(IpoptTest, ReoptimisedSolveTakesTheStepsOfAFreshOne) {
+  // MUMPS's automatic permutation reads the values, so MUMPS analyses each
+  // time and only the re-optimisation differs.
+  const std::string options = "options: {mumps_permuting_scaling: 7, mumps_scaling: 0}";
+  RosenbrockWithLinearTail nlp(10, 3);
+  auto reoptimising = makeSolver("ipopt", "{reuse_analysis: always, " + options + "}");
+  const SolveResult cold = reoptimising->solve(nlp, nullptr);
+  ASSERT_EQ(cold.status, SolveStatus::Success) << cold.message;
+  PrimalDual start = cold.solution;
+  for (int i = 0; i < 20; i += 2) start.x[i] = -0.5;
+  const SolveResult again = reoptimising->solve(nlp, &start);
+  const SolveResult fresh =
+      makeSolver("ipopt", "{reuse_analysis: off, " + options + "}")->solve(nlp, &start);
+  std::cout << describe("re-optimised", again) << "\n" << describe("fresh", fresh) << "\n";
+  ASSERT_EQ(again.status, SolveStatus::Success) << again.message;
+  EXPECT_EQ(again.iterations, fresh.iterations);
+  EXPECT_EQ(again.solution.x, fresh.solution.x);
+  EXPECT_EQ(again.solution.lambda, fresh.solution.lambda);
+  EXPECT_EQ(again.solution.z_lower, fresh.solution.z_lower);
 }
 
 TEST_F(IpoptTest, WarmStartOfWrongSizeIsRefused) {

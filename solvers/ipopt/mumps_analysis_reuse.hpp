@@ -1,0 +1,44 @@
+#pragma once
+// Keeps MUMPS's analysis (ordering and symbolic factorisation) between Ipopt
+// solves of an NLP whose sparsity has not changed.
+//
+// Ipopt 3.11 re-runs MUMPS's analysis at the start of every solve, even when it
+// re-optimises the same problem, and installs no headers for plugging in a
+// linear solver of one's own. On the walking problem an analysis costs ~0.15 s,
+// 13% of a receding-horizon iteration. This plugin therefore defines dmumps_c,
+// which Ipopt's calls reach before MUMPS's (the plugin is loaded ahead of its
+// dependencies), and forwards every call to MUMPS except an analysis that
+// would repeat the previous one of the same MUMPS instance: same matrix
+// pattern, same control parameters, and one that depends on the pattern only
+// (no maximum-transversal permutation or scaling computed from the values).
+// MUMPS documents that one analysis serves any number of factorisations of
+// matrices with that pattern. The steps stay as good, but not bit-identical:
+// SCOTCH orders the same pattern slightly differently at each analysis (its
+// random state moves on; predicted flops within +-4% on the walking problem),
+// and a kept analysis keeps its ordering.
+namespace ocelot::ipopt {
+
+// While alive, the calling thread's repeated analyses are skipped; with
+// `enabled` false (or outside any scope) every call is forwarded.
+class MumpsAnalysisReuse {
+ public:
+  explicit MumpsAnalysisReuse(bool enabled);
+  ~MumpsAnalysisReuse();
+  MumpsAnalysisReuse(const MumpsAnalysisReuse&) = delete;
+  MumpsAnalysisReuse& operator=(const MumpsAnalysisReuse&) = delete;
+
+ private:
+  bool enabled_;
+};
+
+struct MumpsAnalysisCounts {
+  long analysed = 0;  // analyses MUMPS ran
+  long reused = 0;    // analyses skipped because the previous one still held
+};
+
+// Process-wide counts since the plugin was loaded. Both stay 0 when Ipopt's
+// calls bypass this plugin (e.g. a program that links MUMPS itself ahead of
+// it): then nothing is reused, and nothing else changes.
+MumpsAnalysisCounts mumpsAnalysisCounts();
+
+}  // namespace ocelot::ipopt
