@@ -652,14 +652,16 @@ class IpoptSolver final : public NlpSolver {
       // Ipopt's objects, and with them MUMPS's instance whose analysis the
       // plugin keeps, survive only a re-optimisation. It re-reads the options,
       // the structure and the NLP scaling as a first solve does (measured: the
-      // same trajectory to the byte when MUMPS re-analyses).
+      // same trajectory to the byte when MUMPS re-analyses), but not the
+      // options that choose the algorithm's parts (mu_strategy, ...), hence
+      // only between solves with the same option set (cold or warm).
       const bool keep = reuse_analysis_ == "always" || (reuse_analysis_ == "warm_starts" && warm);
-      const bool again = keep && previous_.matches(nlp);
+      const bool again = keep && previous_.matches(nlp) && previous_.warm == warm;
       previous_.nlp = nullptr;
       const ipopt::MumpsAnalysisReuse keep_analysis(keep);
       const Ipopt::SmartPtr<Ipopt::TNLP> tnlp(GetRawPtr(adapter_));
       status = again ? app_->ReOptimizeTNLP(tnlp) : app_->OptimizeTNLP(tnlp);
-      if (adapter_->finalized()) previous_.remember(nlp);
+      if (adapter_->finalized()) previous_.remember(nlp, warm);
     } catch (const std::exception& e) {
       status = Ipopt::NonIpopt_Exception_Thrown;
       result.message = std::string("exception: ") + e.what();
@@ -753,9 +755,10 @@ class IpoptSolver final : public NlpSolver {
   // The NLP and sparsity of the last solve that ran Ipopt's algorithm to its
   // end: a solve of the same may re-optimise. Copied into the same buffers.
   struct SolvedStructure {
-    void remember(const SparseNlp& solved) {
+    void remember(const SparseNlp& solved, bool warm_options) {
       const NlpStructure& s = solved.structure();
       nlp = &solved;
+      warm = warm_options;
       structure.num_variables = s.num_variables;
       structure.num_constraints = s.num_constraints;
       structure.jac_rows.assign(s.jac_rows.begin(), s.jac_rows.end());
@@ -771,6 +774,7 @@ class IpoptSolver final : public NlpSolver {
              s.hess_cols == structure.hess_cols;
     }
     const SparseNlp* nlp = nullptr;  // null: no solve to re-optimise
+    bool warm = false;               // solved with the warm-start options
     NlpStructure structure;
   };
   std::string reuse_analysis_;  // reuse_analysis: off, warm_starts or always
@@ -808,12 +812,13 @@ Schema ipoptSchema() {
       .range(1e-3, 0.999);
   s.withDefault("reuse_analysis", ParamType::String, "warm_starts",
                 "Keep MUMPS's analysis (ordering, symbolic factorisation) from one solve to the "
-                "next of the same NLP with the same sparsity, when the analysis reads the "
-                "pattern only (mumps_permuting_scaling 0, mumps_scaling not 77): off, "
-                "warm_starts (from the first solve started from multipliers on, e.g. "
-                "receding-horizon iterations) or always. Ipopt 3.11 redoes it at every solve: "
-                "~0.15 s of a 1 s walking iteration. SCOTCH orders the same pattern a little "
-                "differently at each analysis, so keeping one changes the rounding of the steps")
+                "next of the same NLP with the same sparsity and option set, when the analysis "
+                "reads the pattern only (mumps_permuting_scaling 0, mumps_scaling not 77): off, "
+                "warm_starts (from the second solve started from multipliers on, e.g. "
+                "receding-horizon iterations) or always (cold solves too). Ipopt 3.11 redoes it "
+                "at every solve: ~0.15 s of a 1 s walking iteration. SCOTCH orders the same "
+                "pattern a little differently at each analysis, so keeping one changes the "
+                "rounding of the steps")
       .choices({"off", "warm_starts", "always"});
   s.withDefault("report_multipliers", ParamType::Int, "0",
                 "Diagnostics: after every iteration, print the N constraint rows with the "

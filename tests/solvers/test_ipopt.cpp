@@ -478,49 +478,62 @@ AnalysisCounts mumpsAnalyses() {
 }
 
 TEST_F(IpoptTest, ReusesMumpsAnalysisOfAnUnchangedPattern) {
-  // Solves `first` cold, then `second`: the same NLP twice warm-started from the
-  // first solution with x pushed away, or another NLP cold. Returns the MUMPS
-  // analyses run and kept meanwhile.
-  const auto run = [](const std::string& yaml, TestNlp& first, TestNlp& second) {
+  // Solves `nlp` `cold` times from its initial guess, then `warm` times from
+  // the first solution with x pushed away, then `other` once, and returns the
+  // MUMPS analyses run and kept meanwhile.
+  const auto run = [](const std::string& yaml, TestNlp& nlp, int cold, int warm,
+                      TestNlp* other = nullptr) {
     auto solver = makeSolver("ipopt", yaml);
     const AnalysisCounts before = mumpsAnalyses();
-    const SolveResult a = solver->solve(first, nullptr);
-    expectOptimum(first, a);
-    if (&second == &first) {
-      PrimalDual start = a.solution;
-      for (double& x : start.x) x += 0.3;
-      for (int warm = 0; warm < 2; ++warm) expectOptimum(first, solver->solve(first, &start));
-    } else {
-      expectOptimum(second, solver->solve(second, nullptr));
+    SolveResult first;
+    for (int i = 0; i < cold; ++i) {
+      first = solver->solve(nlp, nullptr);
+      expectOptimum(nlp, first);
     }
+    PrimalDual start = first.solution;
+    for (double& x : start.x) x += 0.3;
+    for (int i = 0; i < warm; ++i) expectOptimum(nlp, solver->solve(nlp, &start));
+    if (other) expectOptimum(*other, solver->solve(*other, nullptr));
     const AnalysisCounts after = mumpsAnalyses();
-    std::cout << yaml << (&second == &first ? ", cold + 2 warm" : ", then another NLP") << ": "
-              << after.analysed - before.analysed << " analysed, " << after.reused - before.reused
-              << " reused\n";
-    return AnalysisCounts{after.analysed - before.analysed, after.reused - before.reused};
+    const AnalysisCounts made{after.analysed - before.analysed, after.reused - before.reused};
+    std::cout << yaml << ": " << cold << " cold, " << warm << " warm"
+              << (other ? ", another NLP" : "") << ": " << made.analysed << " analysed, "
+              << made.reused << " reused\n";
+    return made;
   };
   // No permutation or scaling that MUMPS would choose from the values.
   const std::string pattern_only = "{options: {mumps_permuting_scaling: 0, mumps_scaling: 0}";
   Hs071 hs071, other_hs071;
-  const AnalysisCounts always = run(pattern_only + ", reuse_analysis: always}", hs071, hs071);
-  ASSERT_GE(always.analysed, 1) << "Ipopt's MUMPS calls do not reach the plugin";
-  EXPECT_EQ(always.analysed, 1);
-  EXPECT_EQ(always.reused, 2);
-  // By default the analysis is kept from the first warm start on.
-  const AnalysisCounts by_default = run(pattern_only + "}", hs071, hs071);
+  // By default the analysis is kept from the second warm start on (the first
+  // builds Ipopt's objects with the warm-start options).
+  const AnalysisCounts by_default = run(pattern_only + "}", hs071, 1, 2);
+  ASSERT_GE(by_default.analysed, 1) << "Ipopt's MUMPS calls do not reach the plugin";
   EXPECT_EQ(by_default.analysed, 2);
   EXPECT_EQ(by_default.reused, 1);
-  const AnalysisCounts off = run(pattern_only + ", reuse_analysis: off}", hs071, hs071);
+  const AnalysisCounts cold_by_default = run(pattern_only + "}", hs071, 3, 0);
+  EXPECT_EQ(cold_by_default.analysed, 3);
+  EXPECT_EQ(cold_by_default.reused, 0);
+  const AnalysisCounts always = run(pattern_only + ", reuse_analysis: always}", hs071, 3, 0);
+  EXPECT_EQ(always.analysed, 1);
+  EXPECT_EQ(always.reused, 2);
+  // Ipopt reads the options that choose its algorithm's parts (mu_strategy,
+  // ...) only when it builds it: the warm-start options build it anew.
+  const AnalysisCounts across_option_sets =
+      run(pattern_only + ", reuse_analysis: always}", hs071, 1, 2);
+  EXPECT_EQ(across_option_sets.analysed, 2);
+  EXPECT_EQ(across_option_sets.reused, 1);
+  const AnalysisCounts off = run(pattern_only + ", reuse_analysis: off}", hs071, 1, 2);
   EXPECT_EQ(off.analysed, 3);
   EXPECT_EQ(off.reused, 0);
   // The automatic permutation (7) reads the matrix values: analysed again.
   const AnalysisCounts by_values =
       run("{options: {mumps_permuting_scaling: 7, mumps_scaling: 0}, reuse_analysis: always}",
-          hs071, hs071);
+          hs071, 3, 0);
   EXPECT_EQ(by_values.analysed, 3);
   EXPECT_EQ(by_values.reused, 0);
   // Another NLP object, even of the same pattern, is a fresh solve.
-  const AnalysisCounts other = run(pattern_only + ", reuse_analysis: always}", hs071, other_hs071);
+  const AnalysisCounts other =
+      run(pattern_only + ", reuse_analysis: always}", hs071, 1, 0, &other_hs071);
   EXPECT_EQ(other.analysed, 2);
   EXPECT_EQ(other.reused, 0);
 }
@@ -537,6 +550,8 @@ TEST_F(IpoptTest, ReoptimisedSolveTakesTheStepsOfAFreshOne) {
   ASSERT_EQ(cold.status, SolveStatus::Success) << cold.message;
   PrimalDual start = cold.solution;
   for (int i = 0; i < 20; i += 2) start.x[i] = -0.5;
+  // Warm twice: the second re-optimises with the warm-start options.
+  reoptimising->solve(nlp, &start);
   const SolveResult again = reoptimising->solve(nlp, &start);
   const SolveResult fresh =
       makeSolver("ipopt", "{reuse_analysis: off, " + options + "}")->solve(nlp, &start);
