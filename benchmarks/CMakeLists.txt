@@ -38,4 +38,18 @@ if(OCELOT_DMUMPS_C_INCLUDE)
     add_test(NAME MumpsCounter.CountsTheFactorisationsOfAnIpoptSolve
       COMMAND sh -c "LD_PRELOAD=$<TARGET_FILE:ocelot_mumps_counter> $<TARGET_FILE:ocelot_cli> run ${OCELOT_BENCH_SOURCE_ROOT}/examples/double_integrator.yaml --output ${CMAKE_CURRENT_BINARY_DIR}/mumps_counter_run 2>&1 | grep -E 'mumps_counter: [1-9][0-9]* factorisations'")
   endif()
+  # One KKT matrix (written by the counter) under MUMPS's orderings.
+  find_library(OCELOT_DMUMPS_SEQ_LIBRARY dmumps_seq)
+  if(OCELOT_DMUMPS_SEQ_LIBRARY)
+    add_executable(bench_mumps_orderings mumps_orderings.cpp)
+    target_include_directories(bench_mumps_orderings PRIVATE ${OCELOT_DMUMPS_C_INCLUDE})
+    target_link_libraries(bench_mumps_orderings PRIVATE ${OCELOT_DMUMPS_SEQ_LIBRARY})
+    if(TARGET ocelot_cli AND TARGET ocelot_ipopt)
+      set(kkt ${CMAKE_CURRENT_BINARY_DIR}/mumps_orderings_kkt.mtx)
+      add_test(NAME MumpsOrderings.FactorisesADumpedKktMatrixUnderEachOrdering
+        COMMAND sh -c "OCELOT_MUMPS_DUMP=${kkt} OCELOT_MUMPS_DUMP_AT=2 LD_PRELOAD=$<TARGET_FILE:ocelot_mumps_counter> $<TARGET_FILE:ocelot_cli> run ${OCELOT_BENCH_SOURCE_ROOT}/examples/double_integrator.yaml --output ${CMAKE_CURRENT_BINARY_DIR}/mumps_orderings_run > /dev/null 2>&1 && $<TARGET_FILE:bench_mumps_orderings> ${kkt} --orderings 3,0,6 --analyses 2 --factorisations 3 | tee /dev/stderr | grep -c -E '^(SCOTCH|AMD|QAMD) ' | grep -qx 6")
+      add_test(NAME MumpsOrderings.RefusesAFileWithoutIpoptsControls
+        COMMAND sh -c "printf '%%%%MatrixMarket matrix coordinate real symmetric\\n2 2 1\\n1 1 1.0\\n' > ${CMAKE_CURRENT_BINARY_DIR}/bare.mtx; $<TARGET_FILE:bench_mumps_orderings> ${CMAKE_CURRENT_BINARY_DIR}/bare.mtx 2>&1; test $? -eq 2")
+    endif()
+  endif()
 endif()

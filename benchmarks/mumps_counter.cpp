@@ -5,12 +5,18 @@
 // this tool says how an Ipopt iteration's time splits (docs/walking.md).
 //
 //   LD_PRELOAD=build/lib/libocelot_mumps_counter.so build/bin/ocelot run CONFIG --output DIR
+//
+// With OCELOT_MUMPS_DUMP=FILE.mtx it also writes the matrix of the N-th
+// factorisation (OCELOT_MUMPS_DUMP_AT=N, default 1) in Matrix Market format,
+// with the ICNTL and CNTL that Ipopt set as comment lines, for
+// bench_mumps_orderings.
 #include <dlfcn.h>
 #include <dmumps_c.h>
 #include <link.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 namespace {
@@ -60,6 +66,24 @@ DmumpsEntry realEntry() {
   return entry;
 }
 
+// Writes the assembled symmetric matrix MUMPS is about to factorise.
+void dump(const DMUMPS_STRUC_C& id, const char* path) {
+  std::FILE* out = std::fopen(path, "w");
+  if (!out) {
+    std::fprintf(stderr, "mumps_counter: cannot write %s\n", path);
+    return;
+  }
+  std::fprintf(out, "%%%%MatrixMarket matrix coordinate real symmetric\n%% icntl");
+  for (int v : id.icntl) std::fprintf(out, " %d", v);
+  std::fprintf(out, "\n%% cntl");
+  for (double v : id.cntl) std::fprintf(out, " %.17g", v);
+  std::fprintf(out, "\n%d %d %d\n", id.n, id.n, id.nz);
+  for (int k = 0; k < id.nz; ++k) std::fprintf(out, "%d %d %.17g\n", id.irn[k], id.jcn[k], id.a[k]);
+  std::fclose(out);
+  std::fprintf(stderr, "mumps_counter: wrote factorisation %ld (n = %d, %d entries) to %s\n",
+               g_factorisation.calls + 1, id.n, id.nz, path);
+}
+
 void report(const char* what, const JobStats& s) {
   if (s.calls == 0) return;
   std::fprintf(stderr, "mumps_counter: %ld %s, %.2f ms each, %.3f s in all\n", s.calls, what,
@@ -87,6 +111,13 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
     return;
   }
   const int job = id->job;
+  static const char* const dump_path = std::getenv("OCELOT_MUMPS_DUMP");
+  static const long dump_at = [] {
+    const char* at = std::getenv("OCELOT_MUMPS_DUMP_AT");
+    return at ? std::atol(at) : 1L;
+  }();
+  if (job == 2 && dump_path && g_factorisation.calls + 1 == dump_at && id->irn && id->a)
+    dump(*id, dump_path);
   const auto t0 = std::chrono::steady_clock::now();
   real(id);
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
