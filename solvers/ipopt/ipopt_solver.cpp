@@ -566,6 +566,16 @@ void setOrderingThreads(int threads) {
   if (threads > 0) setenv("SCOTCH_PTHREAD_NUMBER", std::to_string(threads).c_str(), 1);
 }
 
+// MUMPS analyses from the pattern alone (so an analysis can be kept) unless
+// Ipopt asks it to permute or scale from the values: mumps_permuting_scaling
+// other than 0, or mumps_scaling 77 (chosen during the analysis).
+bool analysisReadsPatternOnly(const Ipopt::OptionsList& options) {
+  Ipopt::Index permuting = 7, scaling = 77;
+  options.GetIntegerValue("mumps_permuting_scaling", permuting, "");
+  options.GetIntegerValue("mumps_scaling", scaling, "");
+  return permuting == 0 && scaling != 77;
+}
+
 // ---- the solver -----------------------------------------------------------------------
 
 class IpoptSolver final : public NlpSolver {
@@ -605,6 +615,8 @@ class IpoptSolver final : public NlpSolver {
     warm_options_ = *app_->Options();
     warm_wall_time_ = wall_time;
     *app_->Options() = cold_options_;
+    cold_keeps_analysis_ = analysisReadsPatternOnly(cold_options_);
+    warm_keeps_analysis_ = analysisReadsPatternOnly(warm_options_);
     adapter_ = new NlpAdapter();
     adapter_->setMultiplierReport(params.getInt("report_multipliers"));
   }
@@ -655,7 +667,8 @@ class IpoptSolver final : public NlpSolver {
       // same trajectory to the byte when MUMPS re-analyses), but not the
       // options that choose the algorithm's parts (mu_strategy, ...), hence
       // only between solves with the same option set (cold or warm).
-      const bool keep = reuse_analysis_ == "always" || (reuse_analysis_ == "warm_starts" && warm);
+      const bool keep = (warm ? warm_keeps_analysis_ : cold_keeps_analysis_) &&
+                        (reuse_analysis_ == "always" || (reuse_analysis_ == "warm_starts" && warm));
       const bool again = keep && previous_.matches(nlp) && previous_.warm == warm;
       previous_.nlp = nullptr;
       const ipopt::MumpsAnalysisReuse keep_analysis(keep);
@@ -778,6 +791,9 @@ class IpoptSolver final : public NlpSolver {
     NlpStructure structure;
   };
   std::string reuse_analysis_;  // reuse_analysis: off, warm_starts or always
+  // Whether MUMPS's analysis under each option set reads the matrix pattern
+  // only; otherwise solves are never re-optimised (nothing to keep).
+  bool cold_keeps_analysis_ = false, warm_keeps_analysis_ = false;
   SolvedStructure previous_;
 };
 
@@ -818,7 +834,7 @@ Schema ipoptSchema() {
                 "receding-horizon iterations) or always (cold solves too). Ipopt 3.11 redoes it "
                 "at every solve: ~0.15 s of a 1 s walking iteration. SCOTCH orders the same "
                 "pattern a little differently at each analysis, so keeping one changes the "
-                "rounding of the steps")
+                "rounding of the steps. With other MUMPS options nothing changes")
       .choices({"off", "warm_starts", "always"});
   s.withDefault("report_multipliers", ParamType::Int, "0",
                 "Diagnostics: after every iteration, print the N constraint rows with the "

@@ -525,7 +525,8 @@ TEST_F(IpoptTest, ReusesMumpsAnalysisOfAnUnchangedPattern) {
   const AnalysisCounts off = run(pattern_only + ", reuse_analysis: off}", hs071, 1, 2);
   EXPECT_EQ(off.analysed, 3);
   EXPECT_EQ(off.reused, 0);
-  // The automatic permutation (7) reads the matrix values: analysed again.
+  // The automatic permutation (7) reads the matrix values: nothing to keep,
+  // so every solve builds Ipopt's objects anew and MUMPS analyses.
   const AnalysisCounts by_values =
       run("{options: {mumps_permuting_scaling: 7, mumps_scaling: 0}, reuse_analysis: always}",
           hs071, 3, 0);
@@ -541,9 +542,10 @@ TEST_F(IpoptTest, ReusesMumpsAnalysisOfAnUnchangedPattern) {
 // A solver that keeps Ipopt's objects between solves (to keep MUMPS's analysis)
 // re-optimises; that must take the same steps as a fresh solve from the same start.
 TEST_F(IpoptTest, ReoptimisedSolveTakesTheStepsOfAFreshOne) {
-  // MUMPS's automatic permutation reads the values, so MUMPS analyses each
-  // time and only the re-optimisation differs.
-  const std::string options = "options: {mumps_permuting_scaling: 7, mumps_scaling: 0}";
+  // An analysis that reads the pattern only, so the solver re-optimises and
+  // keeps it. SCOTCH orders this small pattern the same each time, so the
+  // steps must be the fresh solve's to the bit.
+  const std::string options = "options: {mumps_permuting_scaling: 0, mumps_scaling: 0}";
   RosenbrockWithLinearTail nlp(10, 3);
   auto reoptimising = makeSolver("ipopt", "{reuse_analysis: always, " + options + "}");
   const SolveResult cold = reoptimising->solve(nlp, nullptr);
@@ -552,10 +554,14 @@ TEST_F(IpoptTest, ReoptimisedSolveTakesTheStepsOfAFreshOne) {
   for (int i = 0; i < 20; i += 2) start.x[i] = -0.5;
   // Warm twice: the second re-optimises with the warm-start options.
   reoptimising->solve(nlp, &start);
+  const AnalysisCounts kept_before = mumpsAnalyses();
   const SolveResult again = reoptimising->solve(nlp, &start);
+  EXPECT_EQ(mumpsAnalyses().reused - kept_before.reused, 1) << "the solve did not re-optimise";
+  const AnalysisCounts before = mumpsAnalyses();
   const SolveResult fresh =
       makeSolver("ipopt", "{reuse_analysis: off, " + options + "}")->solve(nlp, &start);
   std::cout << describe("re-optimised", again) << "\n" << describe("fresh", fresh) << "\n";
+  EXPECT_EQ(mumpsAnalyses().analysed - before.analysed, 1) << "the fresh solve analyses";
   ASSERT_EQ(again.status, SolveStatus::Success) << again.message;
   EXPECT_EQ(again.iterations, fresh.iterations);
   EXPECT_EQ(again.solution.x, fresh.solution.x);
