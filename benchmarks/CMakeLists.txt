@@ -30,7 +30,8 @@ endif()
 find_path(OCELOT_DMUMPS_C_INCLUDE dmumps_c.h)
 if(OCELOT_DMUMPS_C_INCLUDE)
   add_library(ocelot_mumps_counter MODULE mumps_counter.cpp)
-  target_include_directories(ocelot_mumps_counter PRIVATE ${OCELOT_DMUMPS_C_INCLUDE})
+  target_include_directories(ocelot_mumps_counter PRIVATE ${OCELOT_DMUMPS_C_INCLUDE}
+                                                          ${OCELOT_BENCH_SOURCE_ROOT}/solvers)
   target_link_libraries(ocelot_mumps_counter PRIVATE ${CMAKE_DL_LIBS})
   set_target_properties(ocelot_mumps_counter PROPERTIES
     PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")

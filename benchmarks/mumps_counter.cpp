@@ -12,12 +12,12 @@
 // bench_mumps_orderings.
 #include <dlfcn.h>
 #include <dmumps_c.h>
-#include <link.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
+
+#include "common/loaded_symbol.hpp"
 
 namespace {
 
@@ -35,33 +35,15 @@ long g_min_entries = -1, g_max_entries = 0;
 
 // The dmumps_c that Ipopt would call: the ipopt plugin's (which forwards to
 // MUMPS, skipping analyses it can keep; those count as analyses of ~0 ms), or
-// MUMPS's. Ipopt sits in a plugin loaded with RTLD_LOCAL, so RTLD_NEXT may not
-// see either; then the loaded libraries are searched by name.
-DmumpsEntry loadedEntry(const char* library) {
-  struct Search {
-    const char* library;
-    const char* found;
-  } search{library, nullptr};
-  dl_iterate_phdr(
-      [](dl_phdr_info* info, size_t, void* out) {
-        auto* s = static_cast<Search*>(out);
-        if (info->dlpi_name && std::strstr(info->dlpi_name, s->library)) {
-          s->found = info->dlpi_name;
-          return 1;
-        }
-        return 0;
-      },
-      &search);
-  void* lib = search.found ? dlopen(search.found, RTLD_NOW | RTLD_NOLOAD) : nullptr;
-  return reinterpret_cast<DmumpsEntry>(lib ? dlsym(lib, "dmumps_c") : nullptr);
-}
-
+// MUMPS's.
 DmumpsEntry realEntry() {
   static DmumpsEntry entry = [] {
-    if (DmumpsEntry plugin = loadedEntry("libocelot_ipopt")) return plugin;
+    using ocelot::solvers::loadedLibrarySymbol;
+    if (void* plugin = loadedLibrarySymbol("libocelot_ipopt", "dmumps_c"))
+      return reinterpret_cast<DmumpsEntry>(plugin);
     void* next = dlsym(RTLD_NEXT, "dmumps_c");
-    if (next) return reinterpret_cast<DmumpsEntry>(next);
-    return loadedEntry("libdmumps");
+    return reinterpret_cast<DmumpsEntry>(next ? next
+                                              : loadedLibrarySymbol("libdmumps", "dmumps_c"));
   }();
   return entry;
 }

@@ -2,16 +2,16 @@
 
 #include <dlfcn.h>
 #include <dmumps_c.h>
-#include <link.h>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <mutex>
 #include <vector>
+
+#include "common/loaded_symbol.hpp"
 
 namespace ocelot::ipopt {
 namespace {
@@ -23,19 +23,8 @@ using DmumpsEntry = void (*)(DMUMPS_STRUC_C*);
 DmumpsEntry realEntry() {
   static const DmumpsEntry entry = [] {
     void* next = dlsym(RTLD_NEXT, "dmumps_c");
-    if (next) return reinterpret_cast<DmumpsEntry>(next);
-    const char* found = nullptr;
-    dl_iterate_phdr(
-        [](dl_phdr_info* info, size_t, void* out) {
-          if (info->dlpi_name && std::strstr(info->dlpi_name, "libdmumps")) {
-            *static_cast<const char**>(out) = info->dlpi_name;
-            return 1;
-          }
-          return 0;
-        },
-        &found);
-    void* lib = found ? dlopen(found, RTLD_NOW | RTLD_NOLOAD) : nullptr;
-    return reinterpret_cast<DmumpsEntry>(lib ? dlsym(lib, "dmumps_c") : nullptr);
+    return reinterpret_cast<DmumpsEntry>(
+        next ? next : solvers::loadedLibrarySymbol("libdmumps", "dmumps_c"));
   }();
   return entry;
 }

@@ -465,6 +465,11 @@ TEST_F(IpoptTest, CarriedRegularizationKeepsTheSolutionAndSparesIpoptsOwn) {
 struct AnalysisCounts {
   long analysed = 0, reused = 0;
 };
+
+void expectCounts(const AnalysisCounts& made, long analysed, long reused, const char* what) {
+  EXPECT_EQ(made.analysed, analysed) << what;
+  EXPECT_EQ(made.reused, reused) << what;
+}
 AnalysisCounts mumpsAnalyses() {
   using Counter = void (*)(long*, long*);
   static const Counter counter = [] {
@@ -508,35 +513,22 @@ TEST_F(IpoptTest, ReusesMumpsAnalysisOfAnUnchangedPattern) {
   // builds Ipopt's objects with the warm-start options).
   const AnalysisCounts by_default = run(pattern_only + "}", hs071, 1, 2);
   ASSERT_GE(by_default.analysed, 1) << "Ipopt's MUMPS calls do not reach the plugin";
-  EXPECT_EQ(by_default.analysed, 2);
-  EXPECT_EQ(by_default.reused, 1);
-  const AnalysisCounts cold_by_default = run(pattern_only + "}", hs071, 3, 0);
-  EXPECT_EQ(cold_by_default.analysed, 3);
-  EXPECT_EQ(cold_by_default.reused, 0);
-  const AnalysisCounts always = run(pattern_only + ", reuse_analysis: always}", hs071, 3, 0);
-  EXPECT_EQ(always.analysed, 1);
-  EXPECT_EQ(always.reused, 2);
+  expectCounts(by_default, 2, 1, "default, cold + 2 warm");
+  expectCounts(run(pattern_only + "}", hs071, 3, 0), 3, 0, "default, 3 cold");
+  const std::string always = pattern_only + ", reuse_analysis: always}";
+  expectCounts(run(always, hs071, 3, 0), 1, 2, "always, 3 cold");
   // Ipopt reads the options that choose its algorithm's parts (mu_strategy,
   // ...) only when it builds it: the warm-start options build it anew.
-  const AnalysisCounts across_option_sets =
-      run(pattern_only + ", reuse_analysis: always}", hs071, 1, 2);
-  EXPECT_EQ(across_option_sets.analysed, 2);
-  EXPECT_EQ(across_option_sets.reused, 1);
-  const AnalysisCounts off = run(pattern_only + ", reuse_analysis: off}", hs071, 1, 2);
-  EXPECT_EQ(off.analysed, 3);
-  EXPECT_EQ(off.reused, 0);
+  expectCounts(run(always, hs071, 1, 2), 2, 1, "always, cold + 2 warm");
+  expectCounts(run(pattern_only + ", reuse_analysis: off}", hs071, 1, 2), 3, 0, "off");
   // The automatic permutation (7) reads the matrix values: nothing to keep,
   // so every solve builds Ipopt's objects anew and MUMPS analyses.
-  const AnalysisCounts by_values =
+  expectCounts(
       run("{options: {mumps_permuting_scaling: 7, mumps_scaling: 0}, reuse_analysis: always}",
-          hs071, 3, 0);
-  EXPECT_EQ(by_values.analysed, 3);
-  EXPECT_EQ(by_values.reused, 0);
+          hs071, 3, 0),
+      3, 0, "permutation from the values");
   // Another NLP object, even of the same pattern, is a fresh solve.
-  const AnalysisCounts other =
-      run(pattern_only + ", reuse_analysis: always}", hs071, 1, 0, &other_hs071);
-  EXPECT_EQ(other.analysed, 2);
-  EXPECT_EQ(other.reused, 0);
+  expectCounts(run(always, hs071, 1, 0, &other_hs071), 2, 0, "another NLP");
 }
 
 // A solver that keeps Ipopt's objects between solves (to keep MUMPS's analysis)
