@@ -13,11 +13,22 @@
 //   bench_mpc_walking --summary DIR/summary.json
 //
 // reports the same numbers for a finished `ocelot run` (its mpc_iterations).
+//
+//   bench_mpc_walking --repeat N [CONFIG] [key=value ...]
+//
+// runs the walk N times, each in a fresh process (SCOTCH's random state moves on
+// within one, so a second walk in the same process takes another path), and
+// prints one line per run, how many runs met each wall-time target, and whether
+// all runs took the same path (Ipopt iterations and status of every MPC
+// iteration). The host's noise is then measured, not guessed.
+#include <sys/wait.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -62,12 +73,39 @@ void printHeader() {
               "linalg%", "rest%", "status");
 }
 
+// What one run's targets and reports are judged on.
+struct RunStats {
+  double median = 0, p90 = 0, max = 0, warm_max = 0, per_ipopt_iteration = 0;
+  int over_10s = 0, failures = 0, warm_iterations = 0;
+};
+
+RunStats runStats(const std::vector<Row>& rows) {
+  std::vector<double> wall, warm_wall, per_iter;
+  RunStats s;
+  for (const Row& r : rows) {
+    wall.push_back(r.wall);
+    if (r.index > 0) {
+      warm_wall.push_back(r.wall);
+      s.warm_iterations += r.ipopt;
+    }
+    per_iter.push_back(r.wall / std::max(1, r.ipopt));
+    s.over_10s += r.wall > 10.0;
+    s.failures += !r.success;
+  }
+  s.median = quantile(wall, 0.5);
+  s.p90 = quantile(wall, 0.9);
+  s.max = quantile(wall, 1.0);
+  s.warm_max = quantile(warm_wall, 1.0);
+  s.per_ipopt_iteration = quantile(per_iter, 0.5);
+  return s;
+}
+
 int summarize(const std::vector<Row>& rows) {
   Series wall{"wall time per MPC iteration [s]", {}}, warm_wall{"wall time, warm-started [s]", {}},
       iters{"Ipopt iterations", {}}, warm_iters{"Ipopt iterations, warm-started", {}},
       per_iter{"wall time per Ipopt iteration [s]", {}}, eval{"evaluation share", {}},
       linalg{"linear algebra share", {}}, rest{"rest of Ipopt share", {}};
-  int failures = 0, fallbacks = 0;
+  int fallbacks = 0;
   for (const Row& r : rows) {
     const double w = std::max(r.wall, 1e-12), la = std::max(0.0, r.linalg);
     wall.values.push_back(r.wall);
@@ -80,25 +118,70 @@ int summarize(const std::vector<Row>& rows) {
     eval.values.push_back(r.eval / w);
     linalg.values.push_back(la / w);
     rest.values.push_back(std::max(0.0, 1.0 - (r.eval + la) / w));
-    failures += !r.success;
     fallbacks += r.fallback;
   }
   std::printf("\n%-45s %10s %10s %10s\n", "", "median", "p90", "max");
   for (const Series* s : {&wall, &warm_wall, &iters, &warm_iters, &per_iter, &eval, &linalg, &rest})
     std::printf("%-45s %10.3f %10.3f %10.3f\n", s->name, quantile(s->values, 0.5),
                 quantile(s->values, 0.9), quantile(s->values, 1.0));
-  const double med = quantile(wall.values, 0.5);
-  const double over10 = static_cast<double>(
-      std::count_if(wall.values.begin(), wall.values.end(), [](double w) { return w > 10.0; }));
-  std::printf("\niterations: %zu; not converged: %d; fallback plans applied: %d; over 10 s: %.0f\n",
-              rows.size(), failures, fallbacks, over10);
+  const RunStats st = runStats(rows);
+  std::printf("\niterations: %zu; not converged: %d; fallback plans applied: %d; over 10 s: %d\n",
+              rows.size(), st.failures, fallbacks, st.over_10s);
   std::printf(
       "ratios: median / target 1 s %.2f; max / limit 10 s %.2f; median warm Ipopt iterations / "
       "target 50 %.2f; median / real-time 0.1 s %.2f; per Ipopt iteration / the authors' 0.234 s "
       "(MUMPS, L-BFGS) %.2f\n",
-      med / 1.0, quantile(wall.values, 1.0) / 10.0, quantile(warm_iters.values, 0.5) / 50.0,
-      med / 0.1, quantile(per_iter.values, 0.5) / 0.234);
+      st.median / 1.0, st.max / 10.0, quantile(warm_iters.values, 0.5) / 50.0, st.median / 0.1,
+      st.per_ipopt_iteration / 0.234);
   return 0;
+}
+
+// The path of a run: each MPC iteration's Ipopt iterations and status.
+bool samePath(const std::vector<Row>& a, const std::vector<Row>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].ipopt != b[i].ipopt || a[i].status != b[i].status) return false;
+  return true;
+}
+
+int summarizeRepeats(const std::vector<std::vector<Row>>& runs) {
+  std::printf("\n%4s %9s %9s %9s %13s %9s %10s %10s %9s\n", "run", "median", "p90", "max",
+              "warm max", "over 10s", "per Ipopt", "warm Ipopt", "failed");
+  int median_met = 0, max_met = 0;
+  bool same = true;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const RunStats s = runStats(runs[i]);
+    std::printf("%4zu %9.3f %9.3f %9.3f %13.3f %9d %10.4f %10d %9d\n", i + 1, s.median, s.p90,
+                s.max, s.warm_max, s.over_10s, s.per_ipopt_iteration, s.warm_iterations,
+                s.failures);
+    median_met += s.median < 1.0;
+    max_met += s.over_10s == 0;
+    same = same && samePath(runs[0], runs[i]);
+  }
+  const int n = static_cast<int>(runs.size());
+  std::printf("\nmedian under 1 s: %d of %d runs; no iteration over 10 s: %d of %d runs\n",
+              median_met, n, max_met, n);
+  std::printf("same path in all %d runs (Ipopt iterations and status per MPC iteration): %s\n", n,
+              same ? "yes" : "no");
+  return 0;
+}
+
+// A row as one line of text, for a run in a child process to hand to its parent.
+std::string serialize(const Row& r) {
+  std::ostringstream o;
+  o.precision(17);
+  o << r.index << ' ' << r.t << ' ' << r.wall << ' ' << r.eval << ' ' << r.linalg << ' ' << r.ipopt
+    << ' ' << r.success << ' ' << r.fallback << ' ' << r.status << '\n';
+  return o.str();
+}
+
+Row deserialize(const std::string& line) {
+  std::istringstream in(line);
+  Row r;
+  in >> r.index >> r.t >> r.wall >> r.eval >> r.linalg >> r.ipopt >> r.success >> r.fallback >>
+      r.status;
+  if (!in) throw ocelot::Error("a repeated run sent a malformed row: " + line);
+  return r;
 }
 
 // The iterations recorded in a run's summary.json (JSON is read as YAML).
@@ -125,12 +208,90 @@ std::vector<Row> rowsFromSummary(const std::string& path) {
   return rows;
 }
 
+// One walk: loads the plugins, builds the config and runs the receding horizon,
+// printing each iteration as it finishes.
+std::vector<Row> runWalk(const std::string& config_path,
+                         const std::vector<std::string>& overrides) {
+  ocelot::Config config = ocelot::loadConfig(config_path);
+  if (const char* urdf = std::getenv("OCELOT_ICUB_URDF");
+      urdf && config_path.find("icub") != std::string::npos)
+    ocelot::applyOverride(config, std::string("robot.urdf=") + urdf);
+  for (const auto& o : overrides) ocelot::applyOverride(config, o);
+  ocelot::PluginRegistry registry;
+  registry.loadAll();
+  ocelot::Setup setup = ocelot::buildSetup(config, registry);
+  if (!setup.has_mpc) throw ocelot::Error(config_path + ": no `mpc` section");
+  auto nlp = setup.transcription->transcribe(setup.problem);
+  std::printf("%s: %d variables, %d constraints, %.1f s of motion\n", config_path.c_str(),
+              nlp->structure().num_variables, nlp->structure().num_constraints, setup.mpc.duration);
+  printHeader();
+  std::vector<Row> rows;
+  auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
+                      const ocelot::MpcIterationRecord& r, const ocelot::MpcContext&) {
+    Row row;
+    row.index = r.index;
+    row.t = r.t;
+    row.wall = r.solve_time_s;
+    row.eval = r.eval_time_s;
+    row.linalg = r.linear_solver_time_s;
+    row.ipopt = r.solver_iterations;
+    row.status = ocelot::solveStatusName(r.status);
+    row.success = ocelot::solveSucceeded(r.status);
+    row.fallback = r.used_fallback;
+    rows.push_back(row);
+    printRow(row);
+  };
+  ocelot::runMpc(*nlp, *setup.solver, setup.mpc, setup.hooks, observer, nullptr);
+  return rows;
+}
+
+// The same walk in a child process; its rows come back through a pipe. A child
+// that fails has printed why; the parent stops with its exit code.
+std::vector<Row> runWalkInChild(const std::string& config_path,
+                                const std::vector<std::string>& overrides) {
+  int fds[2];
+  if (pipe(fds) != 0) throw ocelot::Error("pipe() failed for a repeated run");
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) throw ocelot::Error("fork() failed for a repeated run");
+  if (pid == 0) {
+    close(fds[0]);
+    int code = 0;
+    try {
+      for (const Row& r : runWalk(config_path, overrides)) {
+        const std::string line = serialize(r);
+        if (write(fds[1], line.data(), line.size()) != static_cast<ssize_t>(line.size())) code = 2;
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_mpc_walking: %s\n", e.what());
+      code = 2;
+    }
+    std::fflush(stdout);
+    close(fds[1]);
+    _exit(code);
+  }
+  close(fds[1]);
+  std::string text;
+  char buffer[4096];
+  for (ssize_t got; (got = read(fds[0], buffer, sizeof buffer)) > 0;) text.append(buffer, got);
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw ocelot::Error("a repeated run failed (see above)");
+  std::vector<Row> rows;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) rows.push_back(deserialize(line));
+  return rows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
     std::string config_path = std::string(OCELOT_SOURCE_DIR) + "/examples/icub_walking.yaml";
     std::vector<std::string> overrides;
+    int repeat = 1;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--summary") {
@@ -142,46 +303,27 @@ int main(int argc, char** argv) {
         for (const Row& r : rows) printRow(r);
         return summarize(rows);
       }
-      if (a.find('=') != std::string::npos)
+      if (a == "--repeat") {
+        const std::string value = i + 1 < argc ? argv[++i] : "";
+        char* end = nullptr;
+        const long n = std::strtol(value.c_str(), &end, 10);
+        if (value.empty() || *end != '\0' || n < 1 || n > 100)
+          throw ocelot::Error("--repeat needs a number of runs from 1 to 100, got '" + value + "'");
+        repeat = static_cast<int>(n);
+      } else if (a.find('=') != std::string::npos) {
         overrides.push_back(a);
-      else
+      } else {
         config_path = a;
+      }
     }
-    ocelot::Config config = ocelot::loadConfig(config_path);
-    if (const char* urdf = std::getenv("OCELOT_ICUB_URDF");
-        urdf && config_path.find("icub") != std::string::npos)
-      ocelot::applyOverride(config, std::string("robot.urdf=") + urdf);
-    for (const auto& o : overrides) ocelot::applyOverride(config, o);
-    ocelot::PluginRegistry registry;
-    registry.loadAll();
-    ocelot::Setup setup = ocelot::buildSetup(config, registry);
-    if (!setup.has_mpc) {
-      std::fprintf(stderr, "%s: no `mpc` section\n", config_path.c_str());
-      return 2;
+    if (repeat == 1) return summarize(runWalk(config_path, overrides));
+    std::vector<std::vector<Row>> runs;
+    for (int r = 0; r < repeat; ++r) {
+      std::printf("\n--- run %d of %d\n", r + 1, repeat);
+      runs.push_back(runWalkInChild(config_path, overrides));
+      summarize(runs.back());
     }
-    auto nlp = setup.transcription->transcribe(setup.problem);
-    std::printf("%s: %d variables, %d constraints, %.1f s of motion\n", config_path.c_str(),
-                nlp->structure().num_variables, nlp->structure().num_constraints,
-                setup.mpc.duration);
-    printHeader();
-    std::vector<Row> rows;
-    auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
-                        const ocelot::MpcIterationRecord& r, const ocelot::MpcContext&) {
-      Row row;
-      row.index = r.index;
-      row.t = r.t;
-      row.wall = r.solve_time_s;
-      row.eval = r.eval_time_s;
-      row.linalg = r.linear_solver_time_s;
-      row.ipopt = r.solver_iterations;
-      row.status = ocelot::solveStatusName(r.status);
-      row.success = ocelot::solveSucceeded(r.status);
-      row.fallback = r.used_fallback;
-      rows.push_back(row);
-      printRow(row);
-    };
-    ocelot::runMpc(*nlp, *setup.solver, setup.mpc, setup.hooks, observer, nullptr);
-    return summarize(rows);
+    return summarizeRepeats(runs);
   } catch (const ocelot::Error& e) {
     std::fprintf(stderr, "bench_mpc_walking: %s\n", e.what());
     return 2;
