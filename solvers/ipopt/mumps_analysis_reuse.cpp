@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
@@ -96,6 +97,7 @@ void restore(const Analysis& a, DMUMPS_STRUC_C& id) {
 std::mutex g_mutex;
 std::vector<Analysis> g_analyses;
 std::atomic<long> g_analysed{0}, g_reused{0};
+std::atomic<long long> g_mumps_nanoseconds{0};
 thread_local int g_reuse_scopes = 0;
 
 void forget(const DMUMPS_STRUC_C* instance) {
@@ -142,6 +144,10 @@ MumpsAnalysisCounts mumpsAnalysisCounts() {
   return {g_analysed.load(), g_reused.load()};
 }
 
+double mumpsSeconds() {
+  return 1e-9 * static_cast<double>(g_mumps_nanoseconds.load());
+}
+
 }  // namespace ocelot::ipopt
 
 // For tests and diagnostics, which reach the plugin by dlsym.
@@ -150,6 +156,10 @@ extern "C" __attribute__((visibility("default"))) void ocelot_ipopt_mumps_analys
   const ocelot::ipopt::MumpsAnalysisCounts counts = ocelot::ipopt::mumpsAnalysisCounts();
   *analysed = counts.analysed;
   *reused = counts.reused;
+}
+
+extern "C" __attribute__((visibility("default"))) double ocelot_ipopt_mumps_seconds() {
+  return ocelot::ipopt::mumpsSeconds();
 }
 
 // Ipopt's calls into MUMPS land here (see the header).
@@ -167,7 +177,11 @@ extern "C" __attribute__((visibility("default"))) void dmumps_c(DMUMPS_STRUC_C* 
     return;
   }
   if (job == kInit) forget(id);  // a new instance may sit where an old one was
+  const auto t0 = std::chrono::steady_clock::now();
   real(id);
+  g_mumps_nanoseconds +=
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
+          .count();
   if (job == kEnd) forget(id);
   if (job == kAnalysis || job == 4 || job == 6) {  // 4 and 6 analyse too
     ++g_analysed;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -559,6 +560,45 @@ TEST_F(IpoptTest, ReoptimisedSolveTakesTheStepsOfAFreshOne) {
   EXPECT_EQ(again.solution.x, fresh.solution.x);
   EXPECT_EQ(again.solution.lambda, fresh.solution.lambda);
   EXPECT_EQ(again.solution.z_lower, fresh.solution.z_lower);
+}
+
+// Wall time inside MUMPS so far in this process, from the ipopt plugin (0 when
+// Ipopt's calls bypass it).
+double mumpsSeconds() {
+  using Clock = double (*)();
+  static const Clock clock = [] {
+    void* plugin = dlopen(OCELOT_BUILD_PLUGIN_DIR "/libocelot_ipopt.so", RTLD_NOW | RTLD_NOLOAD);
+    return plugin ? reinterpret_cast<Clock>(dlsym(plugin, "ocelot_ipopt_mumps_seconds")) : nullptr;
+  }();
+  return clock ? clock() : 0.0;
+}
+
+// Ipopt 3.11 times the restoration phase's linear algebra on another IpoptData,
+// so its own timer missed it: a solve spent mostly in restoration reported
+// almost none. The reported time must cover what MUMPS took, in both phases.
+TEST_F(IpoptTest, LinearAlgebraTimeCountsTheRestorationPhase) {
+  auto solver = makeSolver("ipopt", "{print_level: 5}");
+  for (const bool restoration : {false, true}) {
+    SCOPED_TRACE(restoration ? "infeasible (restoration)" : "feasible");
+    Hs071 feasible;
+    InfeasibleNlp infeasible;
+    TestNlp& nlp = restoration ? static_cast<TestNlp&>(infeasible) : feasible;
+    testing::internal::CaptureStdout();
+    const double before = mumpsSeconds();
+    const SolveResult r = solver->solve(nlp, nullptr);
+    const double in_mumps = mumpsSeconds() - before;
+    const std::string log = testing::internal::GetCapturedStdout();
+    // Ipopt's log marks restoration iterations with an `r` after the number.
+    const bool entered = std::regex_search(log, std::regex("\n *[0-9]+r "));
+    std::cout << solveStatusName(r.status) << ": " << r.iterations << " iterations, MUMPS "
+              << in_mumps << " s, reported linear algebra " << r.linear_solver_time_s
+              << " s, solve " << r.solve_time_s << " s, restoration "
+              << (entered ? "entered" : "not entered") << "\n";
+    ASSERT_GT(in_mumps, 0.0) << "Ipopt's MUMPS calls do not reach the plugin";
+    EXPECT_EQ(entered, restoration);
+    EXPECT_GE(r.linear_solver_time_s, 0.8 * in_mumps);  // without it: 0.36
+    EXPECT_LE(r.linear_solver_time_s, r.solve_time_s);
+  }
 }
 
 TEST_F(IpoptTest, WarmStartOfWrongSizeIsRefused) {
