@@ -97,7 +97,7 @@ void restore(const Analysis& a, DMUMPS_STRUC_C& id) {
 std::mutex g_mutex;
 std::vector<Analysis> g_analyses;
 std::atomic<long> g_analysed{0}, g_reused{0};
-std::atomic<long long> g_mumps_nanoseconds{0};
+thread_local long long g_mumps_nanoseconds = 0;  // per thread: solves may run side by side
 thread_local int g_reuse_scopes = 0;
 
 void forget(const DMUMPS_STRUC_C* instance) {
@@ -145,7 +145,7 @@ MumpsAnalysisCounts mumpsAnalysisCounts() {
 }
 
 double mumpsSeconds() {
-  return 1e-9 * static_cast<double>(g_mumps_nanoseconds.load());
+  return 1e-9 * static_cast<double>(g_mumps_nanoseconds);
 }
 
 }  // namespace ocelot::ipopt

@@ -41,8 +41,9 @@ struct MumpsAnalysisCounts {
 // it): then nothing is reused, and nothing else changes.
 MumpsAnalysisCounts mumpsAnalysisCounts();
 
-// Wall time spent inside MUMPS (every call that reached it through this
-// plugin) since the plugin was loaded, in seconds; 0 when the calls bypass it.
+// Wall time the calling thread spent inside MUMPS (every call that reached it
+// through this plugin) since the plugin was loaded, in seconds; 0 when the
+// calls bypass it. Per thread, because solves on other threads may run meanwhile.
 // Ipopt 3.11's own linear-algebra timer misses its restoration phase, which
 // runs on another IpoptData; this clock does not.
 double mumpsSeconds();
