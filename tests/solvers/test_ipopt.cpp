@@ -471,13 +471,17 @@ void expectCounts(const AnalysisCounts& made, long analysed, long reused, const 
   EXPECT_EQ(made.analysed, analysed) << what;
   EXPECT_EQ(made.reused, reused) << what;
 }
+
+// A diagnostic entry point of the loaded ipopt plugin, or nullptr.
+void* ipoptPluginSymbol(const char* name) {
+  void* plugin = dlopen(OCELOT_BUILD_PLUGIN_DIR "/libocelot_ipopt.so", RTLD_NOW | RTLD_NOLOAD);
+  return plugin ? dlsym(plugin, name) : nullptr;
+}
+
 AnalysisCounts mumpsAnalyses() {
   using Counter = void (*)(long*, long*);
-  static const Counter counter = [] {
-    void* plugin = dlopen(OCELOT_BUILD_PLUGIN_DIR "/libocelot_ipopt.so", RTLD_NOW | RTLD_NOLOAD);
-    return plugin ? reinterpret_cast<Counter>(dlsym(plugin, "ocelot_ipopt_mumps_analysis_counts"))
-                  : nullptr;
-  }();
+  static const Counter counter =
+      reinterpret_cast<Counter>(ipoptPluginSymbol("ocelot_ipopt_mumps_analysis_counts"));
   AnalysisCounts c;
   if (counter) counter(&c.analysed, &c.reused);
   return c;
@@ -562,14 +566,12 @@ TEST_F(IpoptTest, ReoptimisedSolveTakesTheStepsOfAFreshOne) {
   EXPECT_EQ(again.solution.z_lower, fresh.solution.z_lower);
 }
 
-// Wall time inside MUMPS so far in this process, from the ipopt plugin (0 when
-// Ipopt's calls bypass it).
+// Wall time this thread has spent inside MUMPS so far, from the ipopt plugin
+// (0 when Ipopt's calls bypass it).
 double mumpsSeconds() {
   using Clock = double (*)();
-  static const Clock clock = [] {
-    void* plugin = dlopen(OCELOT_BUILD_PLUGIN_DIR "/libocelot_ipopt.so", RTLD_NOW | RTLD_NOLOAD);
-    return plugin ? reinterpret_cast<Clock>(dlsym(plugin, "ocelot_ipopt_mumps_seconds")) : nullptr;
-  }();
+  static const Clock clock =
+      reinterpret_cast<Clock>(ipoptPluginSymbol("ocelot_ipopt_mumps_seconds"));
   return clock ? clock() : 0.0;
 }
 
