@@ -26,7 +26,9 @@ if(TARGET ocelot_core)
   target_compile_definitions(bench_mpc_walking PRIVATE OCELOT_SOURCE_DIR="${OCELOT_BENCH_SOURCE_ROOT}")
   # Runs repeated in fresh processes take the same path (a short, small lynx walk).
   add_test(NAME BenchMpcWalking.RepeatedRunsTakeTheSamePath
-    COMMAND sh -c "$<TARGET_FILE:bench_mpc_walking> --repeat 2 ${OCELOT_BENCH_SOURCE_ROOT}/robots/lynx/walking.yaml mpc.duration=0.3 horizon.intervals=4 | tee /dev/stderr | grep -q 'same path in all 2 runs .*: yes'")
+    COMMAND sh -c "out=$($<TARGET_FILE:bench_mpc_walking> --repeat 2 ${OCELOT_BENCH_SOURCE_ROOT}/robots/lynx/walking.yaml mpc.duration=0.3 horizon.intervals=4) && echo \"$out\" && echo \"$out\" | grep -q 'same path in all 2 runs .*: yes' && echo \"$out\" | grep -q 'the same steps .* in all: yes'")
+  add_test(NAME BenchMpcWalking.ReportsTheStepsOfASummary
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/summary_steps.sh $<TARGET_FILE:bench_mpc_walking>)
   add_test(NAME BenchMpcWalking.RefusesABadRepeatCount
     COMMAND sh -c "out=$($<TARGET_FILE:bench_mpc_walking> --repeat 0 2>&1); test $? -eq 2 && echo \"$out\" | grep -q 'from 1 to 100'")
 endif()

@@ -13,21 +13,27 @@
 //   bench_mpc_walking --summary DIR/summary.json
 //
 // reports the same numbers for a finished `ocelot run` (its mpc_iterations).
+// When the run reports its executed steps (the walking_steps hook), both modes
+// also print them and whether they alternate feet.
 //
 //   bench_mpc_walking --repeat N [CONFIG] [key=value ...]
 //
 // runs the walk N times, each in a fresh process (SCOTCH's random state moves on
 // within one, so a second walk in the same process takes another path), and
-// prints one line per run, how many runs met each wall-time target, and whether
-// all runs took the same path (Ipopt iterations and status of every MPC
-// iteration). The host's noise is then measured, not guessed.
+// prints one line per run, how many runs met each wall-time target (and made at
+// least 4 alternating steps), and whether all runs took the same path (Ipopt
+// iterations and status of every MPC iteration) and made the same steps. The
+// host's noise is then measured, not guessed: a wall-time deadline that stops a
+// solve on a slow host changes the path, and the steps say whether it mattered.
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -59,6 +65,67 @@ struct Row {
   bool success = false, fallback = false;
   std::string status;
 };
+
+// One executed step, as the walking_steps hook reports it (summary.json's `steps`).
+struct Step {
+  std::string foot;
+  double liftoff = 0, touchdown = 0, advance = 0;
+};
+
+// A run: its MPC iterations and, when a hook reports them, its executed steps.
+struct Walk {
+  std::vector<Row> rows;
+  bool reports_steps = false;
+  std::vector<Step> steps;
+};
+
+std::vector<Step> stepsFromList(const YAML::Node& list, const std::string& where) {
+  if (!list.IsSequence()) throw ocelot::Error(where + ": `steps` is not a list");
+  std::vector<Step> steps;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node n = list[i];
+    const std::string at = where + ": steps[" + std::to_string(i) + "]";
+    if (!n["foot"] || !n["liftoff_time"] || !n["touchdown_time"] || !n["advance_m"])
+      throw ocelot::Error(at + " lacks foot, liftoff_time, touchdown_time or advance_m");
+    steps.push_back({n["foot"].as<std::string>(), n["liftoff_time"].as<double>(),
+                     n["touchdown_time"].as<double>(), n["advance_m"].as<double>()});
+  }
+  return steps;
+}
+
+// The step target: consecutive steps by different feet.
+bool alternates(const std::vector<Step>& steps) {
+  for (size_t i = 1; i < steps.size(); ++i)
+    if (steps[i].foot == steps[i - 1].foot) return false;
+  return true;
+}
+
+// ", alternating" or ", not alternating"; nothing for fewer than two steps.
+const char* alternationLabel(const std::vector<Step>& steps) {
+  if (steps.size() < 2) return "";
+  return alternates(steps) ? ", alternating" : ", not alternating";
+}
+
+void printSteps(const Walk& w) {
+  if (!w.reports_steps) return;
+  std::printf("steps: %zu%s", w.steps.size(), alternationLabel(w.steps));
+  for (size_t i = 0; i < w.steps.size(); ++i) {
+    const Step& s = w.steps[i];
+    std::printf("%s %s %.2f-%.2f s %+.1f cm", i ? "," : ":", s.foot.c_str(), s.liftoff, s.touchdown,
+                100 * s.advance);
+  }
+  std::printf("\n");
+}
+
+bool sameSteps(const Walk& a, const Walk& b) {
+  if (a.steps.size() != b.steps.size()) return false;
+  for (size_t i = 0; i < a.steps.size(); ++i)
+    if (a.steps[i].foot != b.steps[i].foot ||
+        std::abs(a.steps[i].liftoff - b.steps[i].liftoff) > 1e-6 ||
+        std::abs(a.steps[i].touchdown - b.steps[i].touchdown) > 1e-6)
+      return false;
+  return true;
+}
 
 void printRow(const Row& r) {
   const double w = std::max(r.wall, 1e-12), la = std::max(0.0, r.linalg);
@@ -100,7 +167,8 @@ RunStats runStats(const std::vector<Row>& rows) {
   return s;
 }
 
-int summarize(const std::vector<Row>& rows) {
+int summarize(const Walk& walk) {
+  const std::vector<Row>& rows = walk.rows;
   Series wall{"wall time per MPC iteration [s]", {}}, warm_wall{"wall time, warm-started [s]", {}},
       iters{"Ipopt iterations", {}}, warm_iters{"Ipopt iterations, warm-started", {}},
       per_iter{"wall time per Ipopt iteration [s]", {}}, eval{"evaluation share", {}},
@@ -133,6 +201,7 @@ int summarize(const std::vector<Row>& rows) {
       "(MUMPS, L-BFGS) %.2f\n",
       st.median / 1.0, st.max / 10.0, quantile(warm_iters.values, 0.5) / 50.0, st.median / 0.1,
       st.per_ipopt_iteration / 0.234);
+  printSteps(walk);
   return 0;
 }
 
@@ -144,53 +213,89 @@ bool samePath(const std::vector<Row>& a, const std::vector<Row>& b) {
   return true;
 }
 
-int summarizeRepeats(const std::vector<std::vector<Row>>& runs) {
-  std::printf("\n%4s %9s %9s %9s %13s %9s %10s %10s %9s\n", "run", "median", "p90", "max",
-              "warm max", "over 10s", "per Ipopt", "warm Ipopt", "failed");
-  int median_met = 0, max_met = 0;
-  bool same = true;
+int summarizeRepeats(const std::vector<Walk>& runs) {
+  const bool steps = runs[0].reports_steps;
+  std::printf("\n%4s %9s %9s %9s %13s %9s %10s %10s %9s%s\n", "run", "median", "p90", "max",
+              "warm max", "over 10s", "per Ipopt", "warm Ipopt", "failed", steps ? "  steps" : "");
+  int median_met = 0, max_met = 0, steps_met = 0;
+  bool same = true, same_steps = true;
   for (size_t i = 0; i < runs.size(); ++i) {
-    const RunStats s = runStats(runs[i]);
-    std::printf("%4zu %9.3f %9.3f %9.3f %13.3f %9d %10.4f %10d %9d\n", i + 1, s.median, s.p90,
-                s.max, s.warm_max, s.over_10s, s.per_ipopt_iteration, s.warm_iterations,
-                s.failures);
+    const RunStats s = runStats(runs[i].rows);
+    std::printf("%4zu %9.3f %9.3f %9.3f %13.3f %9d %10.4f %10d %9d", i + 1, s.median, s.p90, s.max,
+                s.warm_max, s.over_10s, s.per_ipopt_iteration, s.warm_iterations, s.failures);
+    if (steps) std::printf("  %zu%s", runs[i].steps.size(), alternationLabel(runs[i].steps));
+    std::printf("\n");
     median_met += s.median < 1.0;
     max_met += s.over_10s == 0;
-    same = same && samePath(runs[0], runs[i]);
+    steps_met += runs[i].steps.size() >= 4 && alternates(runs[i].steps);
+    same = same && samePath(runs[0].rows, runs[i].rows);
+    same_steps = same_steps && sameSteps(runs[0], runs[i]);
   }
   const int n = static_cast<int>(runs.size());
   std::printf("\nmedian under 1 s: %d of %d runs; no iteration over 10 s: %d of %d runs\n",
               median_met, n, max_met, n);
+  if (steps)
+    std::printf(
+        "at least 4 alternating steps: %d of %d runs; the same steps (feet, lift-off and "
+        "touch-down times) in all: %s\n",
+        steps_met, n, same_steps ? "yes" : "no");
   std::printf("same path in all %d runs (Ipopt iterations and status per MPC iteration): %s\n", n,
               same ? "yes" : "no");
   return 0;
 }
 
-// A row as one line of text, for a run in a child process to hand to its parent.
-std::string serialize(const Row& r) {
+// A run as lines of text, for a child process to hand to its parent: one per
+// row, then one per step ("step ..."), then whether steps are reported.
+std::string serialize(const Walk& w) {
   std::ostringstream o;
   o.precision(17);
-  o << r.index << ' ' << r.t << ' ' << r.wall << ' ' << r.eval << ' ' << r.linalg << ' ' << r.ipopt
-    << ' ' << r.success << ' ' << r.fallback << ' ' << r.status << '\n';
+  for (const Row& r : w.rows)
+    o << r.index << ' ' << r.t << ' ' << r.wall << ' ' << r.eval << ' ' << r.linalg << ' '
+      << r.ipopt << ' ' << r.success << ' ' << r.fallback << ' ' << r.status << '\n';
+  for (const Step& st : w.steps)
+    o << "step " << std::quoted(st.foot) << ' ' << st.liftoff << ' ' << st.touchdown << ' '
+      << st.advance << '\n';
+  o << "reports_steps " << w.reports_steps << '\n';
   return o.str();
 }
 
-Row deserialize(const std::string& line) {
-  std::istringstream in(line);
-  Row r;
-  in >> r.index >> r.t >> r.wall >> r.eval >> r.linalg >> r.ipopt >> r.success >> r.fallback >>
-      r.status;
-  if (!in) throw ocelot::Error("a repeated run sent a malformed row: " + line);
-  return r;
+Walk deserialize(const std::string& text) {
+  Walk w;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream in(line);
+    if (line.rfind("step ", 0) == 0) {
+      std::string tag;
+      Step st;
+      in >> tag >> std::quoted(st.foot) >> st.liftoff >> st.touchdown >> st.advance;
+      if (!in) throw ocelot::Error("a repeated run sent a malformed step: " + line);
+      w.steps.push_back(st);
+    } else if (line.rfind("reports_steps ", 0) == 0) {
+      std::string tag;
+      in >> tag >> w.reports_steps;
+    } else {
+      Row r;
+      in >> r.index >> r.t >> r.wall >> r.eval >> r.linalg >> r.ipopt >> r.success >> r.fallback >>
+          r.status;
+      if (!in) throw ocelot::Error("a repeated run sent a malformed row: " + line);
+      w.rows.push_back(r);
+    }
+  }
+  return w;
 }
 
-// The iterations recorded in a run's summary.json (JSON is read as YAML).
-std::vector<Row> rowsFromSummary(const std::string& path) {
+// The iterations and steps recorded in a run's summary.json (JSON is read as YAML).
+Walk walkFromSummary(const std::string& path) {
   const YAML::Node summary = YAML::LoadFile(path);
   const YAML::Node its = summary["mpc_iterations"];
   if (!its || !its.IsSequence() || its.size() == 0)
     throw ocelot::Error(path + ": no mpc_iterations (not an MPC run, or none finished)");
-  std::vector<Row> rows;
+  Walk walk;
+  if (const YAML::Node steps = summary["steps"]) {
+    walk.reports_steps = true;
+    walk.steps = stepsFromList(steps, path);
+  }
+  std::vector<Row>& rows = walk.rows;
   for (size_t i = 0; i < its.size(); ++i) {
     const YAML::Node n = its[i];
     Row r;
@@ -205,13 +310,12 @@ std::vector<Row> rowsFromSummary(const std::string& path) {
     r.fallback = n["used_fallback"] && n["used_fallback"].as<bool>();
     rows.push_back(r);
   }
-  return rows;
+  return walk;
 }
 
 // One walk: loads the plugins, builds the config and runs the receding horizon,
 // printing each iteration as it finishes.
-std::vector<Row> runWalk(const std::string& config_path,
-                         const std::vector<std::string>& overrides) {
+Walk runWalk(const std::string& config_path, const std::vector<std::string>& overrides) {
   ocelot::Config config = ocelot::loadConfig(config_path);
   if (const char* urdf = std::getenv("OCELOT_ICUB_URDF");
       urdf && config_path.find("icub") != std::string::npos)
@@ -225,9 +329,12 @@ std::vector<Row> runWalk(const std::string& config_path,
   std::printf("%s: %d variables, %d constraints, %.1f s of motion\n", config_path.c_str(),
               nlp->structure().num_variables, nlp->structure().num_constraints, setup.mpc.duration);
   printHeader();
-  std::vector<Row> rows;
+  Walk walk;
+  std::string steps_json;  // the steps a hook published after the latest iteration
   auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
-                      const ocelot::MpcIterationRecord& r, const ocelot::MpcContext&) {
+                      const ocelot::MpcIterationRecord& r, const ocelot::MpcContext& ctx) {
+    for (const auto& [key, value] : ctx.published())
+      if (key == "steps") steps_json = value;
     Row row;
     row.index = r.index;
     row.t = r.t;
@@ -238,17 +345,20 @@ std::vector<Row> runWalk(const std::string& config_path,
     row.status = ocelot::solveStatusName(r.status);
     row.success = ocelot::solveSucceeded(r.status);
     row.fallback = r.used_fallback;
-    rows.push_back(row);
+    walk.rows.push_back(row);
     printRow(row);
   };
   ocelot::runMpc(*nlp, *setup.solver, setup.mpc, setup.hooks, observer, nullptr);
-  return rows;
+  if (!steps_json.empty()) {
+    walk.reports_steps = true;
+    walk.steps = stepsFromList(YAML::Load(steps_json), config_path + " (published steps)");
+  }
+  return walk;
 }
 
 // The same walk in a child process; its rows come back through a pipe. A child
 // that fails has printed why; the parent stops with its exit code.
-std::vector<Row> runWalkInChild(const std::string& config_path,
-                                const std::vector<std::string>& overrides) {
+Walk runWalkInChild(const std::string& config_path, const std::vector<std::string>& overrides) {
   int fds[2];
   if (pipe(fds) != 0) throw ocelot::Error("pipe() failed for a repeated run");
   std::fflush(stdout);
@@ -258,10 +368,8 @@ std::vector<Row> runWalkInChild(const std::string& config_path,
     close(fds[0]);
     int code = 0;
     try {
-      for (const Row& r : runWalk(config_path, overrides)) {
-        const std::string line = serialize(r);
-        if (write(fds[1], line.data(), line.size()) != static_cast<ssize_t>(line.size())) code = 2;
-      }
+      const std::string text = serialize(runWalk(config_path, overrides));
+      if (write(fds[1], text.data(), text.size()) != static_cast<ssize_t>(text.size())) code = 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "bench_mpc_walking: %s\n", e.what());
       code = 2;
@@ -279,10 +387,7 @@ std::vector<Row> runWalkInChild(const std::string& config_path,
   waitpid(pid, &status, 0);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw ocelot::Error("a repeated run failed (see above)");
-  std::vector<Row> rows;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) rows.push_back(deserialize(line));
-  return rows;
+  return deserialize(text);
 }
 
 }  // namespace
@@ -296,12 +401,12 @@ int main(int argc, char** argv) {
       const std::string a = argv[i];
       if (a == "--summary") {
         if (i + 1 >= argc) throw ocelot::Error("--summary needs a summary.json path");
-        const std::vector<Row> rows = rowsFromSummary(argv[++i]);
-        std::printf("%s: %zu MPC iterations, %.1f s of motion\n", argv[i], rows.size(),
-                    rows.back().t + 0.1);
+        const Walk walk = walkFromSummary(argv[++i]);
+        std::printf("%s: %zu MPC iterations, %.1f s of motion\n", argv[i], walk.rows.size(),
+                    walk.rows.back().t + 0.1);
         printHeader();
-        for (const Row& r : rows) printRow(r);
-        return summarize(rows);
+        for (const Row& r : walk.rows) printRow(r);
+        return summarize(walk);
       }
       if (a == "--repeat") {
         const std::string value = i + 1 < argc ? argv[++i] : "";
@@ -317,7 +422,7 @@ int main(int argc, char** argv) {
       }
     }
     if (repeat == 1) return summarize(runWalk(config_path, overrides));
-    std::vector<std::vector<Row>> runs;
+    std::vector<Walk> runs;
     for (int r = 0; r < repeat; ++r) {
       std::printf("\n--- run %d of %d\n", r + 1, repeat);
       runs.push_back(runWalkInChild(config_path, overrides));
