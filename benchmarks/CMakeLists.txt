@@ -20,9 +20,9 @@ if(TARGET ocelot_core)
 endif()
 
 # --- receding-horizon walk: wall time per MPC iteration and its split ---------------------
-if(TARGET ocelot_core)
+if(TARGET ocelot_core AND TARGET ocelot_walking)
   add_executable(bench_mpc_walking mpc_walking.cpp)
-  target_link_libraries(bench_mpc_walking PRIVATE ocelot_core)
+  target_link_libraries(bench_mpc_walking PRIVATE ocelot_core ocelot_walking)
   target_compile_definitions(bench_mpc_walking PRIVATE OCELOT_SOURCE_DIR="${OCELOT_BENCH_SOURCE_ROOT}")
   # Runs repeated in fresh processes take the same path (a short, small lynx walk).
   add_test(NAME BenchMpcWalking.RepeatedRunsTakeTheSamePath

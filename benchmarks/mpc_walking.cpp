@@ -40,6 +40,7 @@
 
 #include "ocelot/config.hpp"
 #include "ocelot/error.hpp"
+#include "ocelot/walking/metrics.hpp"
 
 namespace {
 
@@ -66,11 +67,7 @@ struct Row {
   std::string status;
 };
 
-// One executed step, as the walking_steps hook reports it (summary.json's `steps`).
-struct Step {
-  std::string foot;
-  double liftoff = 0, touchdown = 0, advance = 0;
-};
+using ocelot::walking::Step;  // as the walking_steps hook reports it (summary.json's `steps`)
 
 // A run: its MPC iterations and, when a hook reports them, its executed steps.
 struct Walk {
@@ -93,17 +90,10 @@ std::vector<Step> stepsFromList(const YAML::Node& list, const std::string& where
   return steps;
 }
 
-// The step target: consecutive steps by different feet.
-bool alternates(const std::vector<Step>& steps) {
-  for (size_t i = 1; i < steps.size(); ++i)
-    if (steps[i].foot == steps[i - 1].foot) return false;
-  return true;
-}
-
 // ", alternating" or ", not alternating"; nothing for fewer than two steps.
 const char* alternationLabel(const std::vector<Step>& steps) {
   if (steps.size() < 2) return "";
-  return alternates(steps) ? ", alternating" : ", not alternating";
+  return ocelot::walking::stepsAlternate(steps) ? ", alternating" : ", not alternating";
 }
 
 void printSteps(const Walk& w) {
@@ -111,8 +101,8 @@ void printSteps(const Walk& w) {
   std::printf("steps: %zu%s", w.steps.size(), alternationLabel(w.steps));
   for (size_t i = 0; i < w.steps.size(); ++i) {
     const Step& s = w.steps[i];
-    std::printf("%s %s %.2f-%.2f s %+.1f cm", i ? "," : ":", s.foot.c_str(), s.liftoff, s.touchdown,
-                100 * s.advance);
+    std::printf("%s %s %.2f-%.2f s %+.1f cm", i ? "," : ":", s.foot.c_str(), s.liftoff_time,
+                s.touchdown_time, 100 * s.advance_m);
   }
   std::printf("\n");
 }
@@ -121,8 +111,8 @@ bool sameSteps(const Walk& a, const Walk& b) {
   if (a.steps.size() != b.steps.size()) return false;
   for (size_t i = 0; i < a.steps.size(); ++i)
     if (a.steps[i].foot != b.steps[i].foot ||
-        std::abs(a.steps[i].liftoff - b.steps[i].liftoff) > 1e-6 ||
-        std::abs(a.steps[i].touchdown - b.steps[i].touchdown) > 1e-6)
+        std::abs(a.steps[i].liftoff_time - b.steps[i].liftoff_time) > 1e-6 ||
+        std::abs(a.steps[i].touchdown_time - b.steps[i].touchdown_time) > 1e-6)
       return false;
   return true;
 }
@@ -227,7 +217,7 @@ int summarizeRepeats(const std::vector<Walk>& runs) {
     std::printf("\n");
     median_met += s.median < 1.0;
     max_met += s.over_10s == 0;
-    steps_met += runs[i].steps.size() >= 4 && alternates(runs[i].steps);
+    steps_met += runs[i].steps.size() >= 4 && ocelot::walking::stepsAlternate(runs[i].steps);
     same = same && samePath(runs[0].rows, runs[i].rows);
     same_steps = same_steps && sameSteps(runs[0], runs[i]);
   }
@@ -253,8 +243,8 @@ std::string serialize(const Walk& w) {
     o << r.index << ' ' << r.t << ' ' << r.wall << ' ' << r.eval << ' ' << r.linalg << ' '
       << r.ipopt << ' ' << r.success << ' ' << r.fallback << ' ' << r.status << '\n';
   for (const Step& st : w.steps)
-    o << "step " << std::quoted(st.foot) << ' ' << st.liftoff << ' ' << st.touchdown << ' '
-      << st.advance << '\n';
+    o << "step " << std::quoted(st.foot) << ' ' << st.liftoff_time << ' ' << st.touchdown_time
+      << ' ' << st.advance_m << '\n';
   o << "reports_steps " << w.reports_steps << '\n';
   return o.str();
 }
@@ -267,7 +257,7 @@ Walk deserialize(const std::string& text) {
     if (line.rfind("step ", 0) == 0) {
       std::string tag;
       Step st;
-      in >> tag >> std::quoted(st.foot) >> st.liftoff >> st.touchdown >> st.advance;
+      in >> tag >> std::quoted(st.foot) >> st.liftoff_time >> st.touchdown_time >> st.advance_m;
       if (!in) throw ocelot::Error("a repeated run sent a malformed step: " + line);
       w.steps.push_back(st);
     } else if (line.rfind("reports_steps ", 0) == 0) {
