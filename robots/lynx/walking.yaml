@@ -84,7 +84,13 @@ solver:
   plugin: ipopt
   # Converged = Ipopt success, or "solved to acceptable level" with these tolerances.
   options: {tol: 1.0e-4, constr_viol_tol: 1.0e-4, dual_inf_tol: 1.0, compl_inf_tol: 1.0e-3,
-            acceptable_tol: 1.0e-2, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 5,
+            # The first plan is taken at its first iterate within acceptable_tol
+            # 0.1 (scaled NLP error) and the constraint tolerance 1e-4; the warm
+            # plans at 1e-2 (below). 152 -> 120 iterations (objective
+            # 1,585.28 -> 1,585.50), 12% less time, still
+            # four alternating steps in 10 s (docs/walking.md). With 1 instead of
+            # 0.1 lynx stopped at the standing plan.
+            acceptable_tol: 0.1, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 1,
             max_iter: 1000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
             # MUMPS's automatic scaling, recomputed at every factorisation, doubled
             # the time per iteration. SCOTCH orders the KKT matrix for a 3-4x
@@ -120,7 +126,8 @@ solver:
   # instead of 0.068 s. A bound of 100 Ipopt iterations (was 150) keeps every
   # warm-started iteration under 5 s for 10 of 99 solves failed instead of 6-8
   # (10 s walks, docs/walking.md).
-  warm_start_options: {acceptable_iter: 2, max_iter: 100, mu_min: 1.0e-3,
+  warm_start_options: {acceptable_tol: 1.0e-2, acceptable_iter: 2, max_iter: 100,
+                       mu_min: 1.0e-3,
                        perturb_dec_fact: 0.333333, obj_scaling_factor: 1, alpha_for_y: primal,
                        # And a deadline: 100 warm iterations took up to 8.6 s on a
                        # slow host (docs/walking.md); whatever the host, none is over 9 s.
