@@ -89,7 +89,7 @@ solver:
             # The first plan is taken at its first iterate within acceptable_tol
             # 0.1 (scaled NLP error) and the constraint tolerance 1e-4; the warm
             # plans at 1e-2 (below). 150 -> 126 iterations (objective
-            # 1,544.20 -> 1,544.82), 12% less time, still
+            # 1,544.20 -> 1,544.82), 12-16% less time, still
             # four alternating steps in 10 s (docs/walking.md). With 1 instead of
             # 0.1 lynx stopped at the standing plan.
             acceptable_tol: 0.1, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 1,
