@@ -33,7 +33,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -235,17 +234,15 @@ int summarizeRepeats(const std::vector<Walk>& runs) {
 }
 
 // A run as lines of text, for a child process to hand to its parent: one per
-// row, then one per step ("step ..."), then whether steps are reported.
+// row, then, when the run reports steps, "steps " and their JSON (as the hook
+// publishes it).
 std::string serialize(const Walk& w) {
   std::ostringstream o;
   o.precision(17);
   for (const Row& r : w.rows)
     o << r.index << ' ' << r.t << ' ' << r.wall << ' ' << r.eval << ' ' << r.linalg << ' '
       << r.ipopt << ' ' << r.success << ' ' << r.fallback << ' ' << r.status << '\n';
-  for (const Step& st : w.steps)
-    o << "step " << std::quoted(st.foot) << ' ' << st.liftoff_time << ' ' << st.touchdown_time
-      << ' ' << st.advance_m << '\n';
-  o << "reports_steps " << w.reports_steps << '\n';
+  if (w.reports_steps) o << "steps " << ocelot::walking::stepsJson(w.steps) << '\n';
   return o.str();
 }
 
@@ -253,17 +250,11 @@ Walk deserialize(const std::string& text) {
   Walk w;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {
-    std::istringstream in(line);
-    if (line.rfind("step ", 0) == 0) {
-      std::string tag;
-      Step st;
-      in >> tag >> std::quoted(st.foot) >> st.liftoff_time >> st.touchdown_time >> st.advance_m;
-      if (!in) throw ocelot::Error("a repeated run sent a malformed step: " + line);
-      w.steps.push_back(st);
-    } else if (line.rfind("reports_steps ", 0) == 0) {
-      std::string tag;
-      in >> tag >> w.reports_steps;
+    if (line.rfind("steps ", 0) == 0) {
+      w.reports_steps = true;
+      w.steps = stepsFromList(YAML::Load(line.substr(6)), "a repeated run's steps");
     } else {
+      std::istringstream in(line);
       Row r;
       in >> r.index >> r.t >> r.wall >> r.eval >> r.linalg >> r.ipopt >> r.success >> r.fallback >>
           r.status;
