@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages ocelot needs (idempotent; run as root).
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git clang-format
   libeigen3-dev libyaml-cpp-dev libboost-dev
   coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libsundials-dev
   liburdfdom-dev

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# check_format.sh CLANG_FORMAT SOURCE_DIR: fails, naming each file, when a C++
+# source under SOURCE_DIR differs from what CLANG_FORMAT makes of it.
+set -euo pipefail
+clang_format="$1"
+cd "$2"
+if git rev-parse --is-inside-work-tree > /dev/null 2>&1; then
+  mapfile -t files < <(git ls-files -- '*.cpp' '*.hpp' '*.h' '*.cc' '*.hpp.in')
+else
+  mapfile -t files < <(find . -path ./build -prune -o -path ./viewer/node_modules -prune -o \
+    -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' -o -name '*.cc' \) -print)
+fi
+bad=0
+for f in "${files[@]}"; do
+  if ! "$clang_format" --style=file "$f" | cmp -s - "$f"; then
+    echo "not formatted: $f (run: $clang_format -i $f)"
+    bad=1
+  fi
+done
+echo "checked ${#files[@]} files"
+exit $bad
