@@ -148,6 +148,11 @@ solver:
 # executed touch-down made the same foot step again and again), and reports the
 # executed steps in summary.json. Spreading each move over 0.5 s (5 iterations)
 # instead of one jump: 10-20% fewer warm-start iterations and failed solves.
-mpc: {duration: 10.0, resume_unconverged: true}
+# Five failed solves in a row: the fifth runs the last feasible iterate of
+# its search instead of the fallback plan (which lasts 20). On this machine's
+# rounding no chain is that long; with OpenBLAS's Sandybridge kernels iCub's
+# resumed searches failed 20 times in a row and the run stopped at 7.7 s
+# (docs/walking.md). With 3, lynx took another, dearer path here.
+mpc: {duration: 10.0, resume_unconverged: true, feasible_iterate_after_failures: 5}
 hooks:
   - {plugin: walking_steps, advance: 0.1, advance_on: planned_centroid, advance_time: 0.5}

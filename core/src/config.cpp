@@ -557,7 +557,7 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
   if (const YAML::Node m = root["mpc"]) {
     checkKeys(c, m,
               {"duration", "apply_intervals", "max_iterations", "accept_unconverged_violation",
-               "resume_unconverged", "first_plan_fallback"},
+               "resume_unconverged", "first_plan_fallback", "feasible_iterate_after_failures"},
               "mpc");
     s.has_mpc = true;
     if (!m["duration"]) fail(c, m, "mpc: missing key 'duration' (seconds of motion)");
@@ -578,6 +578,11 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
       if (!YAML::convert<bool>::decode(r, value))
         fail(c, r, "mpc: resume_unconverged must be true or false");
       s.mpc.resume_unconverged = value;
+    }
+    if (const YAML::Node f = m["feasible_iterate_after_failures"]) {
+      s.mpc.feasible_iterate_after_failures = f.IsScalar() ? f.as<int>(-1) : -1;
+      if (s.mpc.feasible_iterate_after_failures < 0)
+        fail(c, f, "mpc: feasible_iterate_after_failures must be an integer >= 0 (0: never)");
     }
     if (const YAML::Node r = m["first_plan_fallback"]) {
       const std::string value = r.IsScalar() ? r.as<std::string>() : "";

@@ -131,11 +131,15 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
         !sol.solution.x.empty() &&
         nlp.maxViolation(sol.solution.x.data()).value <= settings.accept_unconverged_violation) {
       rec.applied_unconverged = true;
-    } else if (failed && feasible_mode && !have_plan &&
+    } else if (failed &&
+               ((feasible_mode && !have_plan) ||
+                (have_plan && settings.feasible_iterate_after_failures > 0 &&
+                 fallback_streak + 1 >= settings.feasible_iterate_after_failures)) &&
                sol.last_feasible_x.size() == sol.solution.x.size() &&
                nlp.maxViolation(sol.last_feasible_x.data()).value <=
                    MpcSettings::kFeasibleTolerance) {
-      // The freshest feasible plan of the search, until a solve succeeds.
+      // The freshest feasible plan of the search: until a solve succeeds, or
+      // when the failures in a row would otherwise run the fallback plan down.
       feasible.x = sol.last_feasible_x;
       plan = &feasible;
       rec.applied_unconverged = true;

@@ -456,6 +456,39 @@ TEST(Mpc, AFailedFirstSolveRunsItsLastFeasibleIterate) {
   EXPECT_LT(gap, 1e-12);
 }
 
+// mpc.feasible_iterate_after_failures: K: the K-th failed solve in a row runs
+// the freshest feasible iterate of its search instead of the fallback plan, and
+// the count starts again; without it every failure runs the fallback plan.
+TEST(Mpc, TheKthFailureInARowRunsItsLastFeasibleIterate) {
+  for (const int k : {0, 3}) {
+    std::vector<std::string> sets = {"mpc.duration=0.3", "mpc.resume_unconverged=true"};
+    if (k > 0) sets.push_back("mpc.feasible_iterate_after_failures=" + std::to_string(k));
+    ocelot::Setup s = load("double_integrator_mpc.yaml", sets);
+    auto nlp = s.transcription->transcribe(s.problem);
+    TruncatingSolver solver(s.solver, {1, 2, 3, 4});
+    MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, nullptr, nullptr);
+    ASSERT_EQ(r.iterations.size(), 6u) << r.message;
+    EXPECT_FALSE(r.plan_exhausted);
+    for (size_t i = 1; i <= 4; ++i) {
+      const bool feasible_plan = k > 0 && i == 3;
+      EXPECT_EQ(r.iterations[i].applied_unconverged, feasible_plan) << "k " << k << " it " << i;
+      EXPECT_EQ(r.iterations[i].used_fallback, !feasible_plan) << "k " << k << " it " << i;
+    }
+    EXPECT_FALSE(r.iterations[5].used_fallback);
+  }
+  for (const std::string bad : {"-1", "1.5", "[3]"}) {
+    Config c = loadConfig(std::string(OCELOT_SOURCE_DIR) + "/examples/double_integrator_mpc.yaml");
+    applyOverride(c, "mpc.feasible_iterate_after_failures=" + bad);
+    try {
+      buildSetup(c, registry());
+      FAIL() << "feasible_iterate_after_failures " << bad << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("feasible_iterate_after_failures"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Mpc, WithoutAFeasibleIterateTheFirstFailureStopsTheRun) {
   ocelot::Setup s = load("double_integrator_mpc.yaml",
                          {"mpc.duration=0.2", "mpc.first_plan_fallback=feasible_iterate"});

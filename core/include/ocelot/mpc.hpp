@@ -86,6 +86,11 @@ struct MpcSettings {
   // Either lets a long cold first solve be bounded like the warm ones.
   enum class FirstPlanFallback { None, Rest, FeasibleIterate };
   FirstPlanFallback first_plan_fallback = FirstPlanFallback::None;
+  // After this many failed solves in a row (0: never), a failed solve whose
+  // search passed a feasible iterate (SolveResult::last_feasible_x, checked to
+  // kFeasibleTolerance) applies that plan instead of the last good one, so that
+  // a chain of resumed searches does not run the fallback plan out.
+  int feasible_iterate_after_failures = 0;
   static constexpr double kRestTolerance = 1e-6;
   static constexpr double kFeasibleTolerance = 1e-4;
 };
