@@ -466,8 +466,17 @@ TEST(Mpc, TheKthFailureInARowRunsItsLastFeasibleIterate) {
     ocelot::Setup s = load("double_integrator_mpc.yaml", sets);
     auto nlp = s.transcription->transcribe(s.problem);
     TruncatingSolver solver(s.solver, {1, 2, 3, 4});
-    MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, nullptr, nullptr);
+    double applied_violation = -1;  // of the plan run at the third failure
+    auto observer = [&](const std::vector<std::vector<double>>&, const std::vector<double>&,
+                        const MpcIterationRecord& record, const MpcContext& ctx) {
+      if (record.index == 3) applied_violation = nlp->maxViolation(ctx.solution().data()).value;
+    };
+    MpcResult r = runMpc(*nlp, solver, s.mpc, s.hooks, observer, nullptr);
     ASSERT_EQ(r.iterations.size(), 6u) << r.message;
+    if (k > 0) {  // the feasible iterate, not the stopped (+0.01) one
+      EXPECT_GE(applied_violation, 0.0);
+      EXPECT_LT(applied_violation, MpcSettings::kFeasibleTolerance);
+    }
     EXPECT_FALSE(r.plan_exhausted);
     for (size_t i = 1; i <= 4; ++i) {
       const bool feasible_plan = k > 0 && i == 3;
