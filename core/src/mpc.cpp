@@ -127,19 +127,19 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
     // A failed solve does not end the run: continue on the shifted last good plan.
     const PrimalDual* plan = &sol.solution;
     const bool failed = !solveSucceeded(sol.status);
+    // When a failed solve may run its freshest feasible iterate: until a solve
+    // succeeds, or when the failures in a row would otherwise run the fallback down.
+    const int after_failures = settings.feasible_iterate_after_failures;
+    const bool feasible_iterate_allowed =
+        have_plan ? after_failures > 0 && fallback_streak + 1 >= after_failures : feasible_mode;
     if (sol.status == SolveStatus::MaxIterations && settings.accept_unconverged_violation >= 0 &&
         !sol.solution.x.empty() &&
         nlp.maxViolation(sol.solution.x.data()).value <= settings.accept_unconverged_violation) {
       rec.applied_unconverged = true;
-    } else if (failed &&
-               ((feasible_mode && !have_plan) ||
-                (have_plan && settings.feasible_iterate_after_failures > 0 &&
-                 fallback_streak + 1 >= settings.feasible_iterate_after_failures)) &&
+    } else if (failed && feasible_iterate_allowed &&
                sol.last_feasible_x.size() == sol.solution.x.size() &&
                nlp.maxViolation(sol.last_feasible_x.data()).value <=
                    MpcSettings::kFeasibleTolerance) {
-      // The freshest feasible plan of the search: until a solve succeeds, or
-      // when the failures in a row would otherwise run the fallback plan down.
       feasible.x = sol.last_feasible_x;
       plan = &feasible;
       rec.applied_unconverged = true;

@@ -4,11 +4,14 @@
 set -euo pipefail
 clang_format="$1"
 cd "$2"
+patterns=('*.cpp' '*.hpp' '*.h' '*.cc' '*.hpp.in')
 if git rev-parse --is-inside-work-tree > /dev/null 2>&1; then
-  mapfile -t files < <(git ls-files -- '*.cpp' '*.hpp' '*.h' '*.cc' '*.hpp.in')
-else
+  mapfile -t files < <(git ls-files -- "${patterns[@]}")
+else  # a source tree without git: everything but build output and npm packages
+  names=()
+  for p in "${patterns[@]}"; do names+=(-o -name "$p"); done
   mapfile -t files < <(find . -path ./build -prune -o -path ./viewer/node_modules -prune -o \
-    -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' -o -name '*.cc' \) -print)
+    -type f \( "${names[@]:1}" \) -print)
 fi
 bad=0
 for f in "${files[@]}"; do
