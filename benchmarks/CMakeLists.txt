@@ -44,7 +44,10 @@ if(OCELOT_DMUMPS_C_INCLUDE)
     PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
   if(TARGET ocelot_cli AND TARGET ocelot_ipopt)
     add_test(NAME MumpsCounter.CountsTheFactorisationsOfAnIpoptSolve
-      COMMAND sh -c "LD_PRELOAD=$<TARGET_FILE:ocelot_mumps_counter> $<TARGET_FILE:ocelot_cli> run ${OCELOT_BENCH_SOURCE_ROOT}/examples/double_integrator.yaml --output ${CMAKE_CURRENT_BINARY_DIR}/mumps_counter_run 2>&1 | grep -E 'mumps_counter: [1-9][0-9]* factorisations'")
+      COMMAND sh -c "LD_PRELOAD=$<TARGET_FILE:ocelot_mumps_counter> $<TARGET_FILE:ocelot_cli> run ${OCELOT_BENCH_SOURCE_ROOT}/examples/double_integrator.yaml --output ${CMAKE_CURRENT_BINARY_DIR}/mumps_counter_run 2>&1 | tee /dev/stderr | grep -E 'mumps_counter: [1-9][0-9]* factorisations'")
+    # The elimination's flops, and a rate from them, both positive.
+    add_test(NAME MumpsCounter.ReportsTheFlopsAndRateOfTheFactorisations
+      COMMAND sh -c "LD_PRELOAD=$<TARGET_FILE:ocelot_mumps_counter> $<TARGET_FILE:ocelot_cli> run ${OCELOT_BENCH_SOURCE_ROOT}/examples/double_integrator.yaml --output ${CMAKE_CURRENT_BINARY_DIR}/mumps_counter_flops_run 2>&1 | tee /dev/stderr | awk '/Mflop per factorisation/ { if ($2 > 0 && $(NF-1) > 0) ok = 1 } END { exit !ok }'")
   endif()
   # One KKT matrix (written by the counter) under MUMPS's orderings.
   find_library(OCELOT_DMUMPS_SEQ_LIBRARY dmumps_seq)

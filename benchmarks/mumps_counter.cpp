@@ -1,5 +1,6 @@
 // LD_PRELOAD profiler of MUMPS as Ipopt drives it: the analyses, factorisations
-// and solves, and their times, printed to stderr at exit. Ipopt 3.11 neither
+// and solves, their times, and the factorisations' flops and rate, printed to
+// stderr at exit. Ipopt 3.11 neither
 // counts MUMPS factorisations nor times them apart from the rest of the linear
 // system solve, and an inertia correction factorises again within one iteration:
 // this tool says how an Ipopt iteration's time splits (docs/walking.md).
@@ -32,6 +33,9 @@ struct JobStats {
 // combined jobs) is counted as "other".
 JobStats g_analysis, g_factorisation, g_solve, g_other;
 long g_min_entries = -1, g_max_entries = 0;
+// Floating-point operations of the eliminations (RINFOG(3)): with the time, the
+// rate says how close the factorisations come to what the core can do.
+double g_factorisation_flops = 0.0;
 
 // The dmumps_c that Ipopt would call: the ipopt plugin's (which forwards to
 // MUMPS, skipping analyses it can keep; those count as analyses of ~0 ms), or
@@ -78,9 +82,15 @@ struct Reporter {
     report("factorisations", g_factorisation);
     report("solves", g_solve);
     report("other calls", g_other);
-    if (g_factorisation.calls > 0)
+    if (g_factorisation.calls > 0) {
       std::fprintf(stderr, "mumps_counter: entries in the factors %ld to %ld (INFOG(29))\n",
                    g_min_entries, g_max_entries);
+      std::fprintf(
+          stderr, "mumps_counter: %.4g Mflop per factorisation (RINFOG(3)), %.3g Gflop/s\n",
+          1e-6 * g_factorisation_flops / static_cast<double>(g_factorisation.calls),
+          g_factorisation.seconds > 0.0 ? 1e-9 * g_factorisation_flops / g_factorisation.seconds
+                                        : 0.0);
+    }
   }
 } g_reporter;
 
@@ -111,5 +121,6 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
     const long entries = id->infog[28] >= 0 ? id->infog[28] : -1000000L * id->infog[28];
     if (g_min_entries < 0 || entries < g_min_entries) g_min_entries = entries;
     if (entries > g_max_entries) g_max_entries = entries;
+    g_factorisation_flops += id->rinfog[2];
   }
 }
