@@ -1,9 +1,9 @@
 // LD_PRELOAD profiler of MUMPS as Ipopt drives it: the analyses, factorisations
 // and solves, their times, and the factorisations' flops and rate, printed to
-// stderr at exit. Ipopt 3.11 neither
-// counts MUMPS factorisations nor times them apart from the rest of the linear
-// system solve, and an inertia correction factorises again within one iteration:
-// this tool says how an Ipopt iteration's time splits (docs/walking.md).
+// stderr at exit. Ipopt 3.11 neither counts MUMPS factorisations nor times them
+// apart from the rest of the linear system solve, and an inertia correction
+// factorises again within one iteration: this tool says how an Ipopt
+// iteration's time splits (docs/walking.md).
 //
 //   LD_PRELOAD=build/lib/libocelot_mumps_counter.so build/bin/ocelot run CONFIG --output DIR
 //
