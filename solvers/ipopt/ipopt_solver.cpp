@@ -243,8 +243,6 @@ class NlpAdapter final : public Ipopt::TNLP {
     iterations_ = 0;
     finalized_ = false;
     guard_.reset();
-    mumps_seconds_at_callback_ = ipopt::mumpsSeconds();
-    restoration_linear_algebra_s_ = 0.0;
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -346,11 +344,6 @@ class NlpAdapter final : public Ipopt::TNLP {
                              Number, Number, Number, Number, Index, const Ipopt::IpoptData* ip_data,
                              Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     iterations_ = iter;
-    // MUMPS's time since the last callback belongs to this iteration.
-    const double mumps_now = ipopt::mumpsSeconds();
-    if (mode == Ipopt::RestorationPhaseMode)
-      restoration_linear_algebra_s_ += mumps_now - mumps_seconds_at_callback_;
-    mumps_seconds_at_callback_ = mumps_now;
     if (carry_decrease_ > 0.0 && mode == Ipopt::RegularMode && ip_data)
       carryRegularization(ip_data->info_regu_x());
     // Not inf_pr: Ipopt 3.11 passes the scaled violation of its slack
@@ -381,9 +374,6 @@ class NlpAdapter final : public Ipopt::TNLP {
   double wallTimeLimit() const { return wall_time_limit_s_; }
 
   const solvers::GuardedEvaluation& evaluations() const { return guard_; }
-  // Time inside MUMPS during restoration-phase iterations, which Ipopt's
-  // PDSystemSolverTotal (the regular phase's IpoptData) does not count.
-  double restorationLinearAlgebraSeconds() const { return restoration_linear_algebra_s_; }
   int iterations() const { return iterations_; }
   bool finalized() const { return finalized_; }
 
@@ -485,7 +475,6 @@ class NlpAdapter final : public Ipopt::TNLP {
   solvers::GuardedEvaluation guard_;
   int iterations_ = 0;
   bool finalized_ = false;
-  double mumps_seconds_at_callback_ = 0.0, restoration_linear_algebra_s_ = 0.0;
   double carry_decrease_ = 0.0;  // 0: Ipopt's own regularization only
   double carried_ = 0.0;         // added to the Hessian diagonal at the next evaluation
   double feasibility_tol_ = 1e-4;
@@ -671,6 +660,7 @@ class IpoptSolver final : public NlpSolver {
     adapter_->setWallTimeLimit(t0, warm ? warm_wall_time_ : cold_wall_time_);
 
     Ipopt::ApplicationReturnStatus status;
+    const double mumps_seconds_before = ipopt::mumpsSeconds();
     try {
       // Ipopt's objects, and with them MUMPS's instance whose analysis the
       // plugin keeps, survive only a re-optimisation. It re-reads the options,
@@ -692,14 +682,10 @@ class IpoptSolver final : public NlpSolver {
     }
     result.solve_time_s = solvers::secondsSince(t0);
     result.eval_time_s = adapter_->evaluations().timeSeconds();
-    // PDSystemSolverTotal: every factorisation (inertia corrections included) and
-    // back-solve of the regular phase; Ipopt 3.11's own factorisation timer stays
-    // 0 with MUMPS. The restoration phase keeps its timers elsewhere, so its
-    // MUMPS time is counted at the plugin's dmumps_c.
-    if (Ipopt::IsValid(app_->IpoptDataObject()))
-      result.linear_solver_time_s =
-          app_->IpoptDataObject()->TimingStats().PDSystemSolverTotal().TotalWallclockTime() +
-          adapter_->restorationLinearAlgebraSeconds();
+    // Every MUMPS call of the solve, timed at the plugin's dmumps_c: both
+    // phases (Ipopt 3.11 times the restoration phase on another IpoptData) and
+    // the multiplier initialisation, which PDSystemSolverTotal misses.
+    result.linear_solver_time_s = ipopt::mumpsSeconds() - mumps_seconds_before;
     result.iterations = adapter_->iterations();
     describeOutcome(status, nlp, start, result);
     return result;

@@ -575,9 +575,11 @@ double mumpsSeconds() {
   return clock ? clock() : 0.0;
 }
 
-// Ipopt 3.11 times the restoration phase's linear algebra on another IpoptData,
-// so its own timer missed it: a solve spent mostly in restoration reported
-// almost none. The reported time must cover what MUMPS took, in both phases.
+// Ipopt 3.11 times the restoration phase's linear algebra on another IpoptData
+// and the multiplier initialisation outside its PDSystemSolver timer, so a solve
+// spent mostly in restoration reported almost none. The reported time is the
+// plugin's own clock at dmumps_c over the solve: the same clock as the test's,
+// so the two agree exactly, whatever the host's speed or load.
 TEST_F(IpoptTest, LinearAlgebraTimeCountsTheRestorationPhase) {
   auto solver = makeSolver("ipopt", "{print_level: 5}");
   for (const bool restoration : {false, true}) {
@@ -594,12 +596,11 @@ TEST_F(IpoptTest, LinearAlgebraTimeCountsTheRestorationPhase) {
     const bool entered = std::regex_search(log, std::regex("\n *[0-9]+r "));
     std::cout << solveStatusName(r.status) << ": " << r.iterations << " iterations, MUMPS "
               << in_mumps << " s, reported linear algebra " << r.linear_solver_time_s
-              << " s, solve " << r.solve_time_s << " s, restoration "
-              << (entered ? "entered" : "not entered") << "\n";
+              << " s, restoration " << (entered ? "entered" : "not entered") << "\n";
     ASSERT_GT(in_mumps, 0.0) << "Ipopt's MUMPS calls do not reach the plugin";
     EXPECT_EQ(entered, restoration);
-    EXPECT_GE(r.linear_solver_time_s, 0.8 * in_mumps);  // without it: 0.36
-    EXPECT_LE(r.linear_solver_time_s, r.solve_time_s);
+    // Differences of one monotone counter: equal up to rounding.
+    EXPECT_NEAR(r.linear_solver_time_s, in_mumps, 1e-12 + 1e-12 * in_mumps);
   }
 }
 
