@@ -15,6 +15,7 @@ add_library(ocelot_core SHARED
   src/output.cpp
   src/solver.cpp
   src/visual.cpp
+  src/file.cpp
 )
 add_library(ocelot::core ALIAS ocelot_core)
 set_target_properties(ocelot_core PROPERTIES OUTPUT_NAME ocelot EXPORT_NAME core)

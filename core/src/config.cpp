@@ -7,6 +7,7 @@
 
 #include "ocelot/composite_dynamics.hpp"
 #include "ocelot/error.hpp"
+#include "ocelot/file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -127,15 +128,13 @@ YAML::Node seq(const Config& c, const YAML::Node& root, const std::string& key) 
 }  // namespace
 
 Config loadConfig(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw ConfigError(path + ": config file does not exist");
-  if (fs::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a config file");
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": config file cannot be read (permissions?)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw ConfigError(path + ": config file cannot be read");
-  return parseConfig(ss.str(), path, fs::absolute(fs::path(path)).parent_path().string());
+  std::string text;
+  try {
+    text = readInputFile(path, "config file");
+  } catch (const Error& e) {
+    throw ConfigError(e.what());
+  }
+  return parseConfig(text, path, fs::absolute(fs::path(path)).parent_path().string());
 }
 
 Config parseConfig(const std::string& text, const std::string& name, const std::string& dir) {

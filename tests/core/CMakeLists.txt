@@ -17,7 +17,8 @@ add_executable(core_tests
   test_examples.cpp
   test_cli.cpp
   test_mpc.cpp
-  test_conditioning.cpp)
+  test_conditioning.cpp
+  test_file.cpp)
 target_link_libraries(core_tests PRIVATE ocelot_core GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE
   OCELOT_TEST_PLUGIN_DIR="${test_plugin_dir}"
