@@ -1,9 +1,15 @@
 #include "ocelot/registry.hpp"
 
 #include <dlfcn.h>
+#include <elf.h>
+#include <fcntl.h>
+#include <link.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -13,6 +19,131 @@
 namespace fs = std::filesystem;
 
 namespace ocelot {
+
+namespace {
+
+const char* machineName(unsigned machine) {
+  switch (machine) {
+    case EM_X86_64:
+      return "x86-64";
+    case EM_386:
+      return "i386";
+    case EM_AARCH64:
+      return "AArch64";
+    case EM_ARM:
+      return "ARM";
+    case EM_RISCV:
+      return "RISC-V";
+    case EM_PPC64:
+      return "PowerPC64";
+    case EM_PPC:
+      return "PowerPC";
+    case EM_S390:
+      return "s390";
+    case EM_MIPS:
+      return "MIPS";
+  }
+  return nullptr;
+}
+
+// "x86-64, 64-bit, little-endian" from an ELF identification and machine number.
+std::string elfTarget(const unsigned char* ident, unsigned machine) {
+  const char* m = machineName(machine);
+  return (m ? std::string(m) : "machine " + std::to_string(machine)) + ", " +
+         (ident[EI_CLASS] == ELFCLASS64   ? "64-bit"
+          : ident[EI_CLASS] == ELFCLASS32 ? "32-bit"
+                                          : "unknown class") +
+         ", " +
+         (ident[EI_DATA] == ELFDATA2LSB   ? "little-endian"
+          : ident[EI_DATA] == ELFDATA2MSB ? "big-endian"
+                                          : "unknown byte order");
+}
+
+// The ELF header of the core library as mapped in this process: the class, byte order and
+// machine a plugin must have.
+const ElfW(Ehdr) & processElfHeader() {
+  Dl_info info;
+  if (!dladdr(reinterpret_cast<void*>(&PluginRegistry::coreAbiTag), &info) || !info.dli_fbase)
+    throw PluginError("cannot locate the core library's own ELF header (dladdr failed)");
+  return *static_cast<const ElfW(Ehdr)*>(info.dli_fbase);
+}
+
+bool fitsIn(uint64_t offset, uint64_t count, uint64_t entry_size, uint64_t file_size) {
+  if (offset > file_size) return false;
+  return entry_size == 0 || count <= (file_size - offset) / entry_size;
+}
+
+// Why `path` cannot be given to dlopen, or "" when it can. glibc maps a library's segments as its
+// program headers say: a file shorter than they claim faults (SIGBUS) inside dlopen instead of
+// failing, and one for another machine is reported as "No such file or directory". So check the
+// file type, the ELF identification against this process, and that the header tables and every
+// segment lie inside the file, before dlopen sees it.
+std::string elfProblem(const std::string& path) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return std::string("cannot open it: ") + std::strerror(errno);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st;
+  if (::fstat(fd, &st) != 0) return std::string("cannot stat it: ") + std::strerror(errno);
+  if (!S_ISREG(st.st_mode)) return "it is not a regular file";
+  const uint64_t size = static_cast<uint64_t>(st.st_size);
+  auto readAt = [&](void* buf, size_t n, uint64_t offset) {
+    return ::pread(fd, buf, n, static_cast<off_t>(offset)) == static_cast<ssize_t>(n);
+  };
+  ElfW(Ehdr) eh;
+  std::memset(&eh, 0, sizeof eh);
+  if (size < EI_NIDENT || !readAt(eh.e_ident, EI_NIDENT, 0) ||
+      std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0)
+    return "it is not an ELF shared library (no ELF magic number at its start; " +
+           std::to_string(size) + " bytes)";
+  // Elf32 and Elf64 headers both hold e_machine at offset 18, in the file's byte order.
+  const ElfW(Ehdr)& self = processElfHeader();
+  uint16_t machine = 0;
+  if (size >= 20) readAt(&machine, 2, 18);
+  if (eh.e_ident[EI_DATA] != self.e_ident[EI_DATA])
+    machine = static_cast<uint16_t>((machine >> 8) | (machine << 8));
+  if (eh.e_ident[EI_CLASS] != self.e_ident[EI_CLASS] ||
+      eh.e_ident[EI_DATA] != self.e_ident[EI_DATA] || machine != self.e_machine)
+    return "it is built for another architecture (" + elfTarget(eh.e_ident, machine) +
+           "); this process is " + elfTarget(self.e_ident, self.e_machine);
+  if (size < sizeof eh || !readAt(&eh, sizeof eh, 0))
+    return "it is truncated: " + std::to_string(size) + " bytes, shorter than an ELF header";
+  if (eh.e_type != ET_DYN)
+    return std::string("it is an ELF ") +
+           (eh.e_type == ET_EXEC  ? "executable"
+            : eh.e_type == ET_REL ? "object file (.o)"
+                                  : "file of type " + std::to_string(eh.e_type)) +
+           ", not a shared library";
+  if (eh.e_phentsize != sizeof(ElfW(Phdr)) || eh.e_phnum == 0)
+    return "its ELF header is damaged (" + std::to_string(eh.e_phnum) + " program headers of " +
+           std::to_string(eh.e_phentsize) + " bytes)";
+  const std::string truncated = "it is truncated or damaged: " + std::to_string(size) + " bytes, ";
+  if (!fitsIn(eh.e_phoff, eh.e_phnum, eh.e_phentsize, size))
+    return truncated + "but its program headers end at byte " +
+           std::to_string(eh.e_phoff + uint64_t(eh.e_phnum) * eh.e_phentsize);
+  if (eh.e_shoff != 0 &&
+      !fitsIn(eh.e_shoff, std::max<uint64_t>(eh.e_shnum, 1), eh.e_shentsize, size))
+    return truncated + "but its section headers end at byte " +
+           std::to_string(eh.e_shoff +
+                          uint64_t(std::max<uint64_t>(eh.e_shnum, 1)) * eh.e_shentsize);
+  std::vector<ElfW(Phdr)> ph(eh.e_phnum);
+  if (!readAt(ph.data(), ph.size() * sizeof(ElfW(Phdr)), eh.e_phoff))
+    return "cannot read its program headers";
+  bool dynamic = false;
+  for (size_t i = 0; i < ph.size(); ++i) {
+    if (ph[i].p_type == PT_DYNAMIC) dynamic = true;
+    if (!fitsIn(ph[i].p_offset, 1, ph[i].p_filesz, size))
+      return truncated + "but its segment " + std::to_string(i) + " ends at byte " +
+             std::to_string(uint64_t(ph[i].p_offset) + ph[i].p_filesz);
+  }
+  if (!dynamic) return "it has no dynamic segment (not a loadable shared library)";
+  return "";
+}
+
+}  // namespace
 
 PluginRegistry::PluginRegistry() {
   setSearchPath({});
@@ -74,11 +205,14 @@ void PluginRegistry::loadAll() {
 
 void PluginRegistry::loadLibrary(const std::string& path) {
   if (std::find(loaded_files_.begin(), loaded_files_.end(), path) != loaded_files_.end()) return;
+  const std::string refused = "cannot load plugin library " + path + ": ";
+  if (const std::string problem = elfProblem(path); !problem.empty())
+    throw PluginError(refused + problem);
   dlerror();
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* err = dlerror();
-    throw PluginError("cannot load plugin library " + path + ": " + (err ? err : "unknown error") +
+    throw PluginError(refused + (err ? err : "unknown error") +
                       "\n(a missing dependency of the plugin shows up here too; search path: " +
                       [&] {
                         std::string s;
@@ -87,6 +221,9 @@ void PluginRegistry::loadLibrary(const std::string& path) {
                       }() +
                       ")");
   }
+  // A refused library stays mapped like the others: its initialisers have run, and code they
+  // registered elsewhere may still be referenced.
+  handles_.push_back(handle);
   using Entry = const PluginDescriptor* (*)();
   dlerror();
   auto entry = reinterpret_cast<Entry>(dlsym(handle, OCELOT_PLUGIN_ENTRY_SYMBOL));
@@ -97,23 +234,60 @@ void PluginRegistry::loadLibrary(const std::string& path) {
                       "' (was it built with OCELOT_PLUGIN?): " + (err ? err : ""));
   }
   const PluginDescriptor* d = entry();
-  if (!d || d->struct_version != 1)
-    throw PluginError("plugin library " + path + " has an unsupported descriptor version");
-  if (!d->abi_tag || std::string(d->abi_tag) != coreAbiTag())
+  const std::string bad = "plugin library " + path + " has an invalid descriptor: ";
+  if (!d) throw PluginError(bad + OCELOT_PLUGIN_ENTRY_SYMBOL + "() returned a null pointer");
+  if (d->struct_version != 1)
+    throw PluginError(bad + "descriptor version " + std::to_string(d->struct_version) +
+                      ", this ocelot reads version 1 (rebuild the plugin against this ocelot)");
+  if (!d->abi_tag) throw PluginError(bad + "its ABI tag is a null pointer");
+  if (std::string(d->abi_tag) != coreAbiTag())
     throw PluginError("plugin library " + path +
                       " was built for a different ABI and is refused:\n" +
-                      "  plugin ABI: " + (d->abi_tag ? d->abi_tag : "(none)") + "\n" +
-                      "  core ABI:   " + coreAbiTag() +
+                      "  plugin ABI: " + d->abi_tag + "\n" + "  core ABI:   " + coreAbiTag() +
                       "\nrebuild the plugin against this ocelot (same version, compiler, Eigen "
                       "and alignment flags)");
-  handles_.push_back(handle);
-  loaded_files_.push_back(path);
+  if (!d->register_classes) throw PluginError(bad + "its register_classes is a null pointer");
+
+  // Classes are collected first and added only when the whole library registered cleanly, so a
+  // library that fails half-way leaves nothing behind.
+  std::vector<PluginClass> staged;
+  staging_ = &staged;
   current_library_ = path;
-  d->register_classes(this);
+  try {
+    d->register_classes(this);
+  } catch (const std::exception& e) {
+    staging_ = nullptr;
+    current_library_.clear();
+    throw PluginError("plugin library " + path +
+                      " failed while registering its classes: " + e.what());
+  } catch (...) {
+    staging_ = nullptr;
+    current_library_.clear();
+    throw PluginError("plugin library " + path +
+                      " failed while registering its classes (a non-standard exception)");
+  }
+  staging_ = nullptr;
+  std::vector<std::string> added;
+  try {
+    for (auto& cls : staged) {
+      const std::string name = cls.name;
+      add(std::move(cls));
+      added.push_back(name);
+    }
+  } catch (...) {
+    for (const auto& name : added) classes_.erase(name);
+    current_library_.clear();
+    throw;
+  }
   current_library_.clear();
+  loaded_files_.push_back(path);
 }
 
 void PluginRegistry::add(PluginClass cls) {
+  if (staging_) {
+    staging_->push_back(std::move(cls));
+    return;
+  }
   if (cls.name.empty())
     throw PluginError("a plugin in " + current_library_ + " registers an empty name");
   auto it = classes_.find(cls.name);

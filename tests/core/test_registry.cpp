@@ -1,3 +1,6 @@
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -52,14 +55,129 @@ TEST(Registry, WrongKindForSlot) {
 }
 
 TEST(Registry, LibraryThatFailsToLoadQuotesDlerror) {
-  const fs::path dir = fs::temp_directory_path() / "ocelot_broken_plugins";
-  fs::create_directories(dir);
-  const fs::path so = dir / "libocelot_broken.so";
-  std::ofstream(so) << std::string(512, 'x');  // long enough to be read as a header
   PluginRegistry r;
-  r.setSearchPath({dir.string()});
+  const std::string so =
+      std::string(OCELOT_TEST_PLUGIN_DIR) + "/undefined_symbol/libocelot_test_undefined_symbol.so";
+  expectErrorContaining<PluginError>([&] { r.loadLibrary(so); },
+                                     {"cannot load plugin library " + so,
+                                      "undefined symbol: ocelot_test_symbol_that_nothing_defines",
+                                      "a missing dependency of the plugin shows up here too"});
+}
+
+namespace {
+
+const std::string kBadDescriptorDir = std::string(OCELOT_TEST_PLUGIN_DIR) + "/bad_descriptor";
+
+std::string badDescriptor(const std::string& variant) {
+  return kBadDescriptorDir + "/libocelot_test_" + variant + ".so";
+}
+
+// A fresh folder under the temporary directory, named after the running test.
+fs::path scratchDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path d = fs::temp_directory_path() / ("ocelot_registry_" + std::string(info->name()) +
+                                                  "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A copy of a real plugin library (a test fixture) to damage.
+fs::path copyOfFixture(const fs::path& dir, const std::string& name) {
+  const fs::path so = dir / name;
+  fs::copy_file(std::string(OCELOT_TEST_PLUGIN_DIR) + "/dup_a/libocelot_test_dup_a.so", so);
+  return so;
+}
+
+}  // namespace
+
+// Used to crash (SIGSEGV calling the null function).
+TEST(Registry, DescriptorWithoutRegisterFunctionIsRefused) {
+  PluginRegistry r;
+  const std::string so = badDescriptor("null_register");
   expectErrorContaining<PluginError>(
-      [&] { r.loadAll(); }, {"cannot load plugin library", so.string(), "invalid ELF header"});
+      [&] { r.loadLibrary(so); }, {so, "invalid descriptor", "register_classes is a null pointer"});
+}
+
+TEST(Registry, DescriptorDefectsAreRefusedNamingTheLibrary) {
+  PluginRegistry r;
+  expectErrorContaining<PluginError>([&] { r.loadLibrary(badDescriptor("null_descriptor")); },
+                                     {badDescriptor("null_descriptor"), "returned a null pointer"});
+  expectErrorContaining<PluginError>([&] { r.loadLibrary(badDescriptor("null_abi_tag")); },
+                                     {badDescriptor("null_abi_tag"), "ABI tag is a null pointer"});
+  expectErrorContaining<PluginError>(
+      [&] { r.loadLibrary(badDescriptor("bad_version")); },
+      {badDescriptor("bad_version"), "descriptor version 7, this ocelot reads version 1"});
+}
+
+// A registration that throws half-way is a PluginError naming the library, and leaves no class.
+TEST(Registry, RegistrationThatThrowsLeavesNothingBehind) {
+  PluginRegistry r;
+  const std::string so = badDescriptor("throwing_register");
+  expectErrorContaining<PluginError>(
+      [&] { r.loadLibrary(so); },
+      {so, "failed while registering its classes", "the plugin's own registration error"});
+  EXPECT_FALSE(r.has(PluginKind::Cost, "half_registered"));
+}
+
+// Used to crash (SIGBUS inside dlopen, which maps segments the file no longer holds).
+TEST(Registry, TruncatedLibraryIsRefusedBeforeDlopen) {
+  const fs::path dir = scratchDir();
+  for (double fraction : {0.5, 0.9, 0.99}) {
+    const fs::path so =
+        copyOfFixture(dir, "libocelot_cut" + std::to_string(int(fraction * 100)) + ".so");
+    const auto full = fs::file_size(so);
+    fs::resize_file(so, static_cast<uintmax_t>(full * fraction));
+    PluginRegistry r;
+    expectErrorContaining<PluginError>(
+        [&] { r.loadLibrary(so.string()); },
+        {"cannot load plugin library " + so.string(), "it is truncated or damaged"});
+  }
+  const fs::path tiny = copyOfFixture(dir, "libocelot_tiny.so");
+  fs::resize_file(tiny, 40);
+  PluginRegistry r;
+  expectErrorContaining<PluginError>(
+      [&] { r.loadLibrary(tiny.string()); },
+      {tiny.string(), "truncated: 40 bytes, shorter than an ELF header"});
+  fs::remove_all(dir);
+}
+
+// Used to be reported as "No such file or directory".
+TEST(Registry, LibraryForAnotherMachineSaysSo) {
+  const fs::path dir = scratchDir();
+  const fs::path so = copyOfFixture(dir, "libocelot_arm.so");
+  {
+    std::fstream f(so, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(18);
+    const char aarch64[2] = {char(183), 0};  // EM_AARCH64, little-endian
+    f.write(aarch64, 2);
+  }
+  PluginRegistry r;
+  expectErrorContaining<PluginError>(
+      [&] { r.loadLibrary(so.string()); },
+      {so.string(), "built for another architecture (AArch64, 64-bit, little-endian)",
+       "; this process is "});
+  fs::remove_all(dir);
+}
+
+TEST(Registry, FileThatIsNotALibraryIsRefused) {
+  const fs::path dir = scratchDir();
+  const fs::path text = dir / "libocelot_x.so";
+  std::ofstream(text) << "not a library\n";
+  const fs::path folder = dir / "libocelot_folder.so";
+  fs::create_directories(folder);
+  const fs::path fifo = dir / "libocelot_fifo.so";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);  // dlopen would wait for a writer forever
+  PluginRegistry r;
+  expectErrorContaining<PluginError>([&] { r.loadLibrary(text.string()); },
+                                     {text.string(), "not an ELF shared library"});
+  expectErrorContaining<PluginError>([&] { r.loadLibrary(folder.string()); },
+                                     {folder.string(), "not a regular file"});
+  expectErrorContaining<PluginError>([&] { r.loadLibrary(fifo.string()); },
+                                     {fifo.string(), "not a regular file"});
+  expectErrorContaining<PluginError>([&] { r.loadLibrary((dir / "libocelot_none.so").string()); },
+                                     {"libocelot_none.so", "No such file or directory"});
+  fs::remove_all(dir);
 }
 
 TEST(Registry, AbiMismatchIsRefused) {

@@ -24,7 +24,10 @@ class PluginRegistry : public PluginRegistrar {
   // Load every libocelot_*.so found on the search path (first one of a file
   // name wins). Throws PluginError with file and dlerror() on a load failure.
   void loadAll();
-  // Load one library by path.
+  // Load one library by path. Before dlopen the file is checked (a regular file, an ELF shared
+  // library for this process's machine, not truncated), then its descriptor (version, ABI tag,
+  // register function); every refusal is a PluginError naming the path. Its classes are added
+  // only if all of them register without error.
   void loadLibrary(const std::string& path);
 
   void add(PluginClass cls) override;
@@ -47,6 +50,7 @@ class PluginRegistry : public PluginRegistrar {
   std::vector<void*> handles_;
   std::map<std::string, PluginClass> classes_;  // key: name (unique across kinds)
   std::string current_library_;
+  std::vector<PluginClass>* staging_ = nullptr;  // set while a library registers its classes
   std::vector<std::string> loaded_files_;
 };
 
