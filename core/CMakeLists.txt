@@ -72,7 +72,14 @@ target_include_directories(ocelot_cli PRIVATE cli)
 target_link_libraries(ocelot_cli PRIVATE ocelot_core)
 target_compile_definitions(ocelot_cli PRIVATE OCELOT_VIEWER_SOURCE_DIR="${OCELOT_VIEWER_DIR}")
 
-install(TARGETS ocelot_core EXPORT ocelotTargets
+# ocelot-plugin-index: run by ocelot_add_plugin after each plugin link (cmake/OcelotPlugin.cmake),
+# in this tree and, exported as ocelot::plugin_index, out of it.
+add_executable(ocelot_plugin_index cli/plugin_index.cpp)
+set_target_properties(ocelot_plugin_index PROPERTIES OUTPUT_NAME ocelot-plugin-index
+  EXPORT_NAME plugin_index)
+target_link_libraries(ocelot_plugin_index PRIVATE ocelot_core)
+
+install(TARGETS ocelot_core ocelot_plugin_index EXPORT ocelotTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ocelot_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

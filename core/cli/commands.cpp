@@ -126,9 +126,16 @@ std::string runConfigYaml(const Config& c, const Options& o) {
   return os.str();
 }
 
+// Plugins load on first use (registry.hpp), so a broken library the config does not use does
+// not stop it.
 void loadPlugins(PluginRegistry& registry, const Config* config) {
   registry.setSearchPath(config ? configPluginDirs(*config) : std::vector<std::string>{});
-  registry.loadAll();
+}
+
+// Exit code 1 when a plugin library could not be loaded, each named on stderr.
+int reportLoadFailures(const std::vector<PluginLoadFailure>& failures) {
+  for (const auto& f : failures) std::cerr << "ocelot: error: " << f.message << "\n";
+  return failures.empty() ? 0 : 1;
 }
 
 int reportError(const std::exception& e) {
@@ -175,11 +182,14 @@ int cmdPlugins(const std::vector<std::string>& args) {
       std::cout << "usage: ocelot plugins [--json|--markdown]\n\n"
                    "Lists every plugin found on the search path with its kind, name, library,\n"
                    "description and parameter schema. --markdown prints the config reference\n"
-                   "(docs/config-reference.md is generated this way).\n";
+                   "(docs/config-reference.md is generated this way). A library that cannot be\n"
+                   "loaded is reported on stderr after the listing, and the exit code is 1.\n";
       return 0;
     }
     PluginRegistry registry;
     loadPlugins(registry, nullptr);
+    // Every library is listed; the broken ones are reported after the listing, with exit 1.
+    const auto failures = registry.loadAllAvailable();
     const auto classes = registry.classes();
     if (o.json) {
       std::cout << "[";
@@ -202,7 +212,7 @@ int cmdPlugins(const std::vector<std::string>& args) {
         std::cout << "]}";
       }
       std::cout << "\n]\n";
-      return 0;
+      return reportLoadFailures(failures);
     }
     if (o.markdown) {
       std::cout << "# Config reference\n\n"
@@ -230,7 +240,7 @@ int cmdPlugins(const std::vector<std::string>& args) {
           if (c->schema.allowsUnknown()) std::cout << "\nOther keys are passed through.\n";
         }
       }
-      return 0;
+      return reportLoadFailures(failures);
     }
     for (const PluginClass* c : classes) {
       std::cout << std::left << std::setw(12) << pluginKindName(c->kind) << std::setw(26) << c->name
@@ -242,7 +252,7 @@ int cmdPlugins(const std::vector<std::string>& args) {
                   << paramDefault(p) << (paramRange(p).empty() ? "" : "; " + paramRange(p))
                   << "): " << p.doc << "\n";
     }
-    return 0;
+    return reportLoadFailures(failures);
   } catch (const std::exception& e) {
     return reportError(e);
   }

@@ -17,6 +17,10 @@ foreach(v ${bad_descriptors})
     LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir}/bad_descriptor)
   list(APPEND test_plugins ocelot_test_${v})
 endforeach()
+# Built as plugins are, with its index (cmake/OcelotPlugin.cmake), but not installed.
+ocelot_add_plugin(test_indexed SOURCES fixtures/indexed.cpp
+  OUTPUT_DIRECTORY ${test_plugin_dir}/indexed)
+list(APPEND test_plugins ocelot_test_indexed)
 
 add_executable(core_tests
   test_params.cpp

@@ -1,9 +1,12 @@
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "ocelot/error.hpp"
 #include "ocelot/registry.hpp"
@@ -177,6 +180,147 @@ TEST(Registry, FileThatIsNotALibraryIsRefused) {
                                      {fifo.string(), "not a regular file"});
   expectErrorContaining<PluginError>([&] { r.loadLibrary((dir / "libocelot_none.so").string()); },
                                      {"libocelot_none.so", "No such file or directory"});
+  fs::remove_all(dir);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Loading on demand.
+
+namespace {
+
+struct CliResult {
+  int code;
+  std::string out, err;
+};
+
+CliResult runCli(const std::string& env, const std::string& args, const fs::path& scratch) {
+  const std::string out = (scratch / "stdout").string(), err = (scratch / "stderr").string();
+  const int status =
+      std::system((env + " " + OCELOT_CLI + " " + args + " >" + out + " 2>" + err).c_str());
+  auto slurp = [](const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  return {WEXITSTATUS(status), slurp(out), slurp(err)};
+}
+
+bool loadedFrom(PluginRegistry& r, const std::string& library_name) {
+  for (const PluginClass* c : r.classes())
+    if (fs::path(c->library).filename() == library_name) return true;
+  return false;
+}
+
+}  // namespace
+
+// A config's classes are found without loading every library: only the one that holds them.
+TEST(Registry, LoadsOnlyTheLibraryOfTheClassUsed) {
+  PluginRegistry r;
+  const PluginClass& c = r.get(PluginKind::Cost, "quadratic");
+  EXPECT_EQ(fs::path(c.library).filename(), "libocelot_basic.so");
+  for (const PluginClass* loaded : r.classes())
+    EXPECT_EQ(loaded->library, c.library) << loaded->name << " was loaded too";
+  EXPECT_TRUE(r.has(PluginKind::Transcription, "multiple_shooting"));
+  EXPECT_TRUE(loadedFrom(r, "libocelot_multiple_shooting.so"));
+  EXPECT_FALSE(loadedFrom(r, "libocelot_ipopt.so"));
+}
+
+// Used to fail every command: one broken library anywhere on the search path stopped loadAll.
+TEST(Registry, BrokenLibraryDoesNotStopAConfigThatDoesNotUseIt) {
+  const fs::path dir = scratchDir();
+  std::ofstream(dir / "libocelot_aaa_broken.so") << "not a library\n";
+  copyOfFixture(dir, "libocelot_cut.so");
+  fs::resize_file(dir / "libocelot_cut.so", 3000);
+  PluginRegistry r;
+  r.setSearchPath({dir.string()});
+  EXPECT_NO_THROW(r.get(PluginKind::Transcription, "multiple_shooting"));
+  // A name no library holds: the broken libraries are named, each with its problem.
+  expectErrorContaining<PluginError>(
+      [&] { r.get(PluginKind::Cost, "quadratc", "costs.0"); },
+      {"costs.0: unknown cost plugin 'quadratc'", "did you mean 'quadratic'",
+       "plugin libraries that cannot be loaded (one of them may hold it):",
+       (dir / "libocelot_aaa_broken.so").string() + ": it is not an ELF shared library",
+       (dir / "libocelot_cut.so").string() + ": it is truncated or damaged",
+       "search path: " + dir.string() + ":"});
+
+  const CliResult v = runCli("OCELOT_PLUGIN_PATH=" + dir.string(),
+                             "validate " OCELOT_SOURCE_DIR "/examples/double_integrator.yaml", dir);
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  // `ocelot plugins` lists every library that loads and reports the broken ones, exit 1.
+  for (const char* format : {"", " --json", " --markdown"}) {
+    const CliResult p =
+        runCli("OCELOT_PLUGIN_PATH=" + dir.string(), std::string("plugins") + format, dir);
+    EXPECT_EQ(p.code, 1) << format;
+    EXPECT_NE(p.out.find("multiple_shooting"), std::string::npos) << format << p.out;
+    EXPECT_NE(p.err.find("ocelot: error: cannot load plugin library " +
+                         (dir / "libocelot_aaa_broken.so").string()),
+              std::string::npos)
+        << format << p.err;
+    EXPECT_NE(p.err.find((dir / "libocelot_cut.so").string()), std::string::npos) << p.err;
+  }
+  fs::remove_all(dir);
+}
+
+// ocelot_add_plugin writes the index; the class is found from it, from any directory.
+TEST(Registry, IndexWrittenAtBuildTimeListsTheClassesAndTheBuildId) {
+  const std::string so = std::string(OCELOT_TEST_PLUGIN_DIR) + "/indexed/libocelot_test_indexed.so";
+  std::ifstream in(PluginRegistry::indexPath(so));
+  ASSERT_TRUE(in) << "no index next to " << so;
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), PluginRegistry::indexText(so));
+  EXPECT_NE(text.str().find("\nlibrary libocelot_test_indexed.so\n"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(text.str(), std::regex("\nbuild-id [0-9a-f]{16,}\n")));
+  EXPECT_NE(text.str().find("\nclass cost indexed_cost\n"), std::string::npos);
+  PluginRegistry r;
+  r.setSearchPath({fs::path(so).parent_path().string()});
+  EXPECT_EQ(r.get(PluginKind::Cost, "indexed_cost").library, so);
+  // The in-tree plugins have theirs too.
+  EXPECT_TRUE(fs::exists(PluginRegistry::defaultPluginDirectory() + "/libocelot_basic.so.index"));
+}
+
+// Libraries without an index, or with one that is not theirs (another build id), are loaded one
+// by one until the name is found; broken ones on the way are skipped.
+TEST(Registry, UnindexedOrStaleIndexedLibrariesAreScanned) {
+  const fs::path dir = scratchDir();
+  std::ofstream(dir / "libocelot_aaa_broken.so") << "not a library\n";
+  copyOfFixture(dir, "libocelot_dup.so");
+  const std::string indexed =
+      std::string(OCELOT_TEST_PLUGIN_DIR) + "/indexed/libocelot_test_indexed.so";
+  fs::copy_file(indexed, dir / "libocelot_stale.so");
+  std::string index;
+  {
+    std::ifstream in(PluginRegistry::indexPath(indexed));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    index = std::regex_replace(ss.str(), std::regex("libocelot_test_indexed"), "libocelot_stale");
+  }
+  std::ofstream(PluginRegistry::indexPath((dir / "libocelot_stale.so").string()))
+      << std::regex_replace(index, std::regex("build-id [0-9a-f]+"), "build-id 00ff")
+      << "class cost listed_but_absent\n";
+  PluginRegistry r;
+  r.setSearchPath({dir.string()});
+  EXPECT_EQ(r.get(PluginKind::Cost, "duplicate_name").library, (dir / "libocelot_dup.so").string());
+  EXPECT_EQ(r.get(PluginKind::Cost, "indexed_cost").library, (dir / "libocelot_stale.so").string());
+  EXPECT_FALSE(r.has(PluginKind::Cost, "listed_but_absent"));
+  fs::remove_all(dir);
+}
+
+// An index naming the class, for a library that does not load: the error says both.
+TEST(Registry, IndexedLibraryThatFailsToLoadIsNamedWithItsError) {
+  const fs::path dir = scratchDir();
+  const fs::path so = dir / "libocelot_indexed.so";
+  fs::copy_file(std::string(OCELOT_TEST_PLUGIN_DIR) + "/indexed/libocelot_test_indexed.so", so);
+  std::ofstream(PluginRegistry::indexPath(so.string())) << PluginRegistry::indexText(so.string());
+  // Damage the library past its headers: the build id still reads, dlopen's check fails.
+  fs::resize_file(so, fs::file_size(so) - 100);
+  PluginRegistry r;
+  r.setSearchPath({dir.string()});
+  expectErrorContaining<PluginError>(
+      [&] { r.get(PluginKind::Cost, "indexed_cost", "costs.1"); },
+      {"costs.1: plugin 'indexed_cost' is in " + so.string() + " (its index says so)",
+       "cannot load plugin library " + so.string() + ": it is truncated or damaged"});
   fs::remove_all(dir);
 }
 

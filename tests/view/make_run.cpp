@@ -54,7 +54,6 @@ int main(int argc, char** argv) {
     for (const auto& s : sets) applyOverride(c, s);
     PluginRegistry registry;
     registry.setSearchPath(configPluginDirs(c));
-    registry.loadAll();
     Setup s = buildSetup(c, registry);
     fs::create_directories(dir);
 
