@@ -15,6 +15,7 @@ add_library(ocelot_core SHARED
   src/output.cpp
   src/solver.cpp
   src/visual.cpp
+  src/visual_record.cpp
   src/file.cpp
 )
 add_library(ocelot::core ALIAS ocelot_core)

@@ -15,6 +15,7 @@
 #include "ocelot/error.hpp"
 #include "ocelot/output.hpp"
 #include "ocelot/registry.hpp"
+#include "ocelot/visual_record.hpp"
 
 namespace fs = std::filesystem;
 
@@ -104,7 +105,7 @@ Config loadWithOverrides(const Options& o) {
 
 // DIR/config.yaml of a run: the config with the --set overrides applied, config_dir naming the
 // original file's directory so that relative paths (a URDF, plugin_path) still resolve, and a
-// comment saying where it came from. `ocelot view DIR` rebuilds the setup from it.
+// comment saying where it came from. `ocelot run DIR/config.yaml` repeats the run.
 std::string runConfigYaml(const Config& c, const Options& o) {
   YAML::Node out(YAML::NodeType::Map);
   out["config_dir"] = fs::absolute(fs::path(c.dir)).lexically_normal().string();
@@ -343,10 +344,10 @@ int cmdRun(const std::vector<std::string>& args) {
                    "Solves the problem once, or, when the config has an 'mpc' section, runs the\n"
                    "receding horizon for mpc.duration seconds with a progress line per\n"
                    "iteration (--single-horizon: solve the first horizon only, and write its\n"
-                   "whole plan). Writes DIR/trajectory.csv and DIR/summary.json as it goes\n"
-                   "(see docs/output-formats.md), and DIR/config.yaml, the config with the\n"
-                   "overrides applied (for 'ocelot view DIR'). Ctrl-C stops cleanly with the\n"
-                   "files valid.\n";
+                   "whole plan). Writes DIR/trajectory.csv, DIR/summary.json and DIR/visual.csv\n"
+                   "as it goes (see docs/output-formats.md), DIR/config.yaml, the config with\n"
+                   "the overrides applied, and DIR/visual.json (visual.* for 'ocelot view DIR').\n"
+                   "Ctrl-C stops cleanly with the files valid.\n";
       return 0;
     }
     if (o.output.empty()) throw ConfigError("run: missing --output DIR");
@@ -366,6 +367,7 @@ int cmdRun(const std::vector<std::string>& args) {
     const std::string summary_path = (fs::path(o.output) / "summary.json").string();
     writeFileAtomic((fs::path(o.output) / "config.yaml").string(), runConfigYaml(c, o));
     TrajectoryCsv traj(traj_path, s.problem->layout);
+    VisualRecorder visual(o.output, s, traj.header());  // for `ocelot view`, which loads no plugin
     SummaryData summary;
     if (o.single_horizon) s.has_mpc = false;
     summary.is_mpc = s.has_mpc;
@@ -388,6 +390,7 @@ int cmdRun(const std::vector<std::string>& args) {
           times[k] = nlp->knotTime(r.solution.x.data(), k);
         }
         traj.replace(times, knots);
+        visual.replace(times, knots);
         auto v = nlp->maxViolation(r.solution.x.data());
         summary.max_constraint_violation = v.value;
         summary.worst_constraint = v.where;
@@ -416,6 +419,7 @@ int cmdRun(const std::vector<std::string>& args) {
                           const std::vector<double>& times, const MpcIterationRecord& rec,
                           const MpcContext& ctx) {
         traj.append(times, knots);
+        visual.append(times, knots);
         summary.mpc_iterations.push_back(rec);
         total_time += rec.solve_time_s;
         total_iters += rec.solver_iterations;

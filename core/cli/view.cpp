@@ -1,13 +1,14 @@
 // `ocelot view DIR`: a 3D replay of a run as one self-contained page, DIR/replay.html
 // (docs/viewer.md).
 //
-// The setup of the run is rebuilt from DIR/config.yaml through the plugin registry; every
-// resource and problem component that implements ocelot::Visual (ocelot/visual.hpp) gets the
-// trajectory's columns and turns each row into link poses, contact points and forces, and marker
-// points. This file knows none of them: it writes the poses to DIR/link_poses.csv and everything
-// into the page, with three.js (from the npm registry at set-up, copied next to the installation
-// by CMake) inlined, so the page opens from disk without a network.
+// It draws what the run recorded (core/include/ocelot/visual_record.hpp): DIR/visual.json, the
+// links' shapes, the contact points and the marker points, and DIR/visual.csv, their poses and
+// positions at every trajectory row. It loads no plugin and rebuilds no setup, so viewing a run
+// directory from anyone runs none of their code. It writes the poses to DIR/link_poses.csv and
+// everything into the page, with three.js (from the npm registry at set-up, copied next to the
+// installation by CMake) inlined, so the page opens from disk without a network.
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,12 +25,12 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "ocelot/config.hpp"
 #include "ocelot/csv_fields.hpp"
 #include "ocelot/error.hpp"
+#include "ocelot/file.hpp"
 #include "ocelot/output.hpp"
-#include "ocelot/registry.hpp"
 #include "ocelot/visual.hpp"
+#include "ocelot/visual_record.hpp"
 #include "view_page.hpp"
 
 namespace fs = std::filesystem;
@@ -52,15 +53,11 @@ std::string num(double v, const char* format = "%.10g") {
 }
 
 std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("view: cannot read " + path.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return readInputFile(path.string(), "view");
 }
 
 // ---------------------------------------------------------------------------------------------
-// trajectory.csv (docs/output-formats.md): a header row and rows of plain numbers.
+// visual.csv (docs/output-formats.md): a header row and rows of plain numbers, time first.
 
 struct Trajectory {
   std::vector<std::string> header;
@@ -130,43 +127,6 @@ Trajectory readTrajectory(const fs::path& path, std::vector<std::string>& warnin
 }
 
 // ---------------------------------------------------------------------------------------------
-// Config errors name "file:line:column"; the dotted key there (e.g. robot.urdf) is clearer.
-
-bool findKey(const YAML::Node& n, int line, int col, const std::string& prefix, std::string& out) {
-  if (n.IsMap()) {
-    for (auto it = n.begin(); it != n.end(); ++it) {
-      const std::string key =
-          prefix.empty() ? it->first.Scalar() : prefix + "." + it->first.Scalar();
-      const YAML::Mark mk = it->first.Mark(), mv = it->second.Mark();
-      if ((mk.line == line && mk.column == col) ||
-          (it->second.IsScalar() && mv.line == line && mv.column == col)) {
-        out = key;
-        return true;
-      }
-      if (findKey(it->second, line, col, key, out)) return true;
-    }
-  } else if (n.IsSequence()) {
-    for (size_t i = 0; i < n.size(); ++i) {
-      const std::string key = prefix + "." + std::to_string(i);
-      if (n[i].IsScalar() && n[i].Mark().line == line && n[i].Mark().column == col) {
-        out = key;
-        return true;
-      }
-      if (findKey(n[i], line, col, key, out)) return true;
-    }
-  }
-  return false;
-}
-
-std::string keyAt(const Config& c, const std::string& message) {
-  if (message.compare(0, c.file.size() + 1, c.file + ":") != 0) return "";
-  int line = 0, col = 0;
-  if (std::sscanf(message.c_str() + c.file.size() + 1, "%d:%d", &line, &col) != 2) return "";
-  std::string key;
-  return findKey(c.root, line - 1, col - 1, "", key) ? key : "";
-}
-
-// ---------------------------------------------------------------------------------------------
 // The page.
 
 // A string literal for JavaScript and JSON that is also safe inside an HTML <script> element.
@@ -233,20 +193,6 @@ std::string jsonArray(const double* v, size_t n, const char* format = "%.6g") {
   return out + "]";
 }
 
-const char* shapeTypeName(VisualShape::Type t) {
-  switch (t) {
-    case VisualShape::Type::Box:
-      return "box";
-    case VisualShape::Type::Cylinder:
-      return "cylinder";
-    case VisualShape::Type::Sphere:
-      return "sphere";
-    case VisualShape::Type::Capsule:
-      return "capsule";
-  }
-  return "box";
-}
-
 // The files of three.js the page needs, from OCELOT_THREE_DIR or share/ocelot/three next to the
 // installation (or the build tree) of this executable.
 struct ThreeJs {
@@ -302,6 +248,107 @@ struct Scene {
   std::vector<std::string> contacts;
   std::vector<VisualPoint> points;
   std::vector<std::string> sources;  // which track each link came from, for messages
+  std::vector<std::string> notes;
+};
+
+// visual.json, checked field by field: it comes from a run directory, maybe someone else's, and
+// every string and number is re-emitted (escaped) into the page, never pasted.
+class DescriptionReader {
+ public:
+  explicit DescriptionReader(std::string file) : file_(std::move(file)) {}
+
+  Scene read(const std::string& text) const {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw Error("view: " + file_ + ":" + std::to_string(e.mark.line + 1) + ":" +
+                  std::to_string(e.mark.column + 1) + ": not valid JSON: " + e.msg);
+    }
+    if (!root.IsMap()) fail("", "expected an object");
+    if (!root["format"] || !root["format"].IsScalar() ||
+        root["format"].Scalar() != "ocelot-visual 1")
+      fail("format", "expected \"ocelot-visual 1\" (written by a different ocelot?)");
+    Scene scene;
+    const YAML::Node links = list(root, "links");
+    for (size_t i = 0; i < links.size(); ++i) {
+      const std::string key = "links." + std::to_string(i);
+      VisualLink l;
+      l.name = string(links[i], key, "name");
+      scene.sources.push_back(string(links[i], key, "source"));
+      const YAML::Node shapes = list(links[i], "shapes", key);
+      for (size_t k = 0; k < shapes.size(); ++k)
+        l.shapes.push_back(shape(shapes[k], key + ".shapes." + std::to_string(k)));
+      scene.links.push_back(std::move(l));
+    }
+    const YAML::Node contacts = list(root, "contacts");
+    for (size_t i = 0; i < contacts.size(); ++i)
+      scene.contacts.push_back(string(contacts[i], "contacts." + std::to_string(i), "name"));
+    const YAML::Node points = list(root, "points");
+    for (size_t i = 0; i < points.size(); ++i) {
+      const std::string key = "points." + std::to_string(i);
+      VisualPoint p;
+      p.name = string(points[i], key, "name");
+      p.label = string(points[i], key, "label");
+      numbers(points[i], key, "rgba", p.rgba, 4);
+      scene.points.push_back(std::move(p));
+    }
+    const YAML::Node notes = list(root, "notes");
+    for (size_t i = 0; i < notes.size(); ++i) {
+      if (!notes[i].IsScalar()) fail("notes." + std::to_string(i), "expected a string");
+      scene.notes.push_back(notes[i].Scalar());
+    }
+    return scene;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw Error("view: " + file_ + (key.empty() ? "" : ": " + key) + ": " + what);
+  }
+  static std::string join(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+  YAML::Node list(const YAML::Node& n, const std::string& key,
+                  const std::string& parent = "") const {
+    if (!n.IsMap()) fail(parent, "expected an object");
+    const YAML::Node v = n[key];
+    if (!v || !v.IsSequence()) fail(join(parent, key), "expected a list");
+    return v;
+  }
+  std::string string(const YAML::Node& n, const std::string& parent, const std::string& key) const {
+    if (!n.IsMap()) fail(parent, "expected an object");
+    const YAML::Node v = n[key];
+    if (!v || !v.IsScalar()) fail(join(parent, key), "expected a string");
+    return v.Scalar();
+  }
+  void numbers(const YAML::Node& n, const std::string& parent, const std::string& key, double* out,
+               size_t count) const {
+    const YAML::Node v = n[key];
+    if (!v || !v.IsSequence() || v.size() != count)
+      fail(join(parent, key), "expected a list of " + std::to_string(count) + " numbers");
+    for (size_t i = 0; i < count; ++i)
+      if (!v[i].IsScalar() || !csv::parseNumber(v[i].Scalar(), out[i]) || !std::isfinite(out[i]))
+        fail(join(parent, key) + "." + std::to_string(i), "expected a finite number");
+  }
+  VisualShape shape(const YAML::Node& n, const std::string& key) const {
+    VisualShape sh;
+    const std::string type = string(n, key, "type");
+    bool known = false;
+    for (auto t : {VisualShape::Type::Box, VisualShape::Type::Cylinder, VisualShape::Type::Sphere,
+                   VisualShape::Type::Capsule})
+      if (type == visualShapeTypeName(t)) sh.type = t, known = true;
+    if (!known) fail(key + ".type", "'" + type + "' is not box, cylinder, sphere or capsule");
+    numbers(n, key, "size", sh.size, 3);
+    numbers(n, key, "position", sh.position, 3);
+    numbers(n, key, "quaternion", sh.quaternion, 4);
+    numbers(n, key, "rgba", sh.rgba, 4);
+    const std::string substitute = string(n, key, "substitute");
+    if (substitute != "true" && substitute != "false")
+      fail(key + ".substitute", "expected true or false");
+    sh.substitute = substitute == "true";
+    return sh;
+  }
+  std::string file_;
 };
 
 void replaceOnce(std::string& s, const std::string& marker, const std::string& with) {
@@ -312,25 +359,20 @@ void replaceOnce(std::string& s, const std::string& marker, const std::string& w
 
 struct ViewOptions {
   std::string dir;
-  std::string config;
-  std::vector<std::string> sets;
   bool help = false;
 };
 
 ViewOptions parseViewArgs(const std::vector<std::string>& args) {
   ViewOptions o;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError("view: " + a + " needs a value");
-      return args[++i];
-    };
+  for (const auto& a : args) {
     if (a == "--help" || a == "-h")
       o.help = true;
-    else if (a == "--config")
-      o.config = value();
-    else if (a == "--set")
-      o.sets.push_back(value());
+    else if (a == "--config" || a == "--set")
+      throw ConfigError(
+          "view: " + a +
+          " is no longer taken: the viewer draws what the run recorded "
+          "(DIR/visual.json and visual.csv) and loads no plugin; to view other "
+          "settings, run them: ocelot run CONFIG --set ... --output DIR (see --help)");
     else if (a.rfind("--", 0) == 0)
       throw ConfigError("view: unknown option '" + a + "' (see --help)");
     else if (o.dir.empty())
@@ -349,97 +391,76 @@ int cmdView(const std::vector<std::string>& args) {
     const ViewOptions o = parseViewArgs(args);
     if (o.help) {
       std::cout
-          << "usage: ocelot view DIR [--config CONFIG] [--set a.b.c=VALUE]...\n\n"
+          << "usage: ocelot view DIR\n\n"
              "Writes DIR/replay.html, a page that replays the run in 3D (three.js, inlined:\n"
              "it opens from disk without a network), and DIR/link_poses.csv, the pose of\n"
-             "every drawn link at every row of DIR/trajectory.csv. The run's setup is rebuilt\n"
-             "from DIR/config.yaml, which 'ocelot run' writes; --config gives the config of a\n"
-             "run that has none (with the run's --set overrides). A truncated trajectory is\n"
+             "every drawn link at every recorded row. It draws what 'ocelot run' recorded in\n"
+             "DIR/visual.json (shapes, contact and marker points) and DIR/visual.csv (their\n"
+             "poses per trajectory row, written as the run goes): it loads no plugin, so a\n"
+             "run directory from anyone runs none of their code. A truncated visual.csv is\n"
              "replayed up to its last complete row, with a warning. See docs/viewer.md.\n";
       return 0;
     }
     const fs::path dir(o.dir);
     if (!fs::is_directory(dir))
       throw Error("view: '" + o.dir + "' is not a directory (expected the --output DIR of a run)");
-    const fs::path traj_path = dir / "trajectory.csv";
-    if (!fs::exists(traj_path))
-      throw Error("view: " + traj_path.string() +
+    const fs::path description_path = dir / VisualRecorder::kDescriptionFile;
+    const fs::path frames_path = dir / VisualRecorder::kFramesFile;
+    if (!fs::exists(description_path)) {
+      if (fs::exists(dir / "trajectory.csv"))
+        throw Error("view: " + description_path.string() +
+                    " not found: 'ocelot run' records it as the run starts, and this run has "
+                    "none (an older ocelot wrote it?); run its config again to view it: ocelot "
+                    "run " +
+                    (dir / "config.yaml").string() + " --output NEW_DIR");
+      throw Error("view: " + description_path.string() +
                   " not found: DIR must be the output folder of 'ocelot run CONFIG --output DIR'");
-    std::vector<std::string> warnings;
-    const Trajectory traj = readTrajectory(traj_path, warnings);
-    for (const auto& w : warnings) std::cerr << "ocelot: warning: " << w << "\n";
-
-    // The run's setup.
-    const std::string config_path = o.config.empty() ? (dir / "config.yaml").string() : o.config;
-    if (o.config.empty() && !fs::exists(config_path))
-      throw Error("view: " + config_path +
-                  " not found: it is written by 'ocelot run'; for a run without it give the "
-                  "run's config: ocelot view DIR --config CONFIG [--set a.b.c=VALUE]...");
-    Config c = loadConfig(config_path);
-    for (const auto& s : o.sets) applyOverride(c, s);
-    PluginRegistry registry;
-    registry.setSearchPath(configPluginDirs(c));
-    registry.loadAll();
-    Setup setup;
-    try {
-      setup = buildSetup(c, registry);
-    } catch (const ConfigError& e) {
-      const std::string key = keyAt(c, e.what());
-      throw Error("view: cannot rebuild the run's setup from " + config_path +
-                  (key.empty() ? std::string() : " (config key " + key + ")") +
-                  "; has a file it names moved or changed since the run? " + e.what());
     }
-
-    // Everything that can show itself: resources (the robot first), then components.
-    std::vector<std::pair<std::string, const Visual*>> visuals;
-    std::vector<std::string> names = setup.resources.names();
-    std::stable_partition(names.begin(), names.end(),
-                          [](const std::string& n) { return n == "robot"; });
-    for (const auto& n : names)
-      if (auto v = std::dynamic_pointer_cast<Visual>(setup.resources.get<Resource>(n, "view")))
-        visuals.emplace_back(n, v.get());
-    for (size_t i = 0; i < setup.problem->components.size(); ++i)
-      if (auto* v = dynamic_cast<const Visual*>(setup.problem->components[i].get()))
-        visuals.emplace_back(setup.problem->component_names[i], v);
-    std::vector<std::unique_ptr<VisualTrack>> tracks;
-    Scene scene;
-    std::vector<std::string> notes;
-    for (const auto& [name, v] : visuals) {
-      try {
-        tracks.push_back(v->visualTrack(traj.header));
-      } catch (const std::exception& e) {
-        throw Error("view: '" + name + "' cannot be drawn from " + traj_path.string() + ": " +
-                    e.what());
-      }
-      const VisualDescription& d = tracks.back()->description();
-      for (const auto& l : d.links) {
-        scene.links.push_back(l);
-        scene.sources.push_back(name);
-      }
-      for (const auto& ct : d.contacts) scene.contacts.push_back(ct);
-      for (const auto& p : d.points) scene.points.push_back(p);
-      for (const auto& n : d.notes) notes.push_back(name + ": " + n);
-    }
+    const Scene scene =
+        DescriptionReader(description_path.string()).read(readText(description_path));
     if (scene.links.empty() && scene.points.empty())
-      throw Error("view: nothing in " + config_path +
-                  " can be drawn: no resource or component of the setup implements the visual "
-                  "interface (ocelot/visual.hpp), e.g. the walking robot");
+      throw Error("view: nothing in " + description_path.string() +
+                  " can be drawn: no resource or component of the run's setup implements the "
+                  "visual interface (ocelot/visual.hpp), e.g. the walking robot" +
+                  (scene.notes.empty() ? std::string() : "; notes: " + scene.notes.front()));
+    if (!fs::exists(frames_path))
+      throw Error("view: " + frames_path.string() + " not found; " + description_path.string() +
+                  " names it (both are written by 'ocelot run')");
+    std::vector<std::string> warnings;
+    const Trajectory frames_csv = readTrajectory(frames_path, warnings);
+    for (const auto& w : warnings) std::cerr << "ocelot: warning: " << w << "\n";
+    const std::vector<std::string> columns =
+        visualFrameColumns(scene.links, scene.contacts, scene.points);
+    if (frames_csv.header != columns) {
+      size_t i = 0;
+      while (i < columns.size() && i < frames_csv.header.size() &&
+             columns[i] == frames_csv.header[i])
+        ++i;
+      throw Error("view: " + frames_path.string() + " does not match " + description_path.string() +
+                  ": column " + std::to_string(i + 1) + " is '" +
+                  (i < frames_csv.header.size() ? frames_csv.header[i] : std::string("(none)")) +
+                  "', the description implies '" +
+                  (i < columns.size() ? columns[i] : std::string("(none)")) + "' (" +
+                  std::to_string(frames_csv.header.size()) + " columns, expected " +
+                  std::to_string(columns.size()) + ")");
+    }
+    const std::vector<std::string>& notes = scene.notes;
     for (const auto& n : notes) std::cerr << "ocelot: note: " << n << "\n";
 
-    // Poses of every row.
-    const size_t nrow = traj.rows.size();
-    std::vector<VisualFrame> frames(nrow);
+    // Each row split into link poses, contacts and points.
+    struct Frame {
+      std::vector<double> link_poses, contacts, points;
+    };
+    const size_t nrow = frames_csv.rows.size();
+    const size_t nl = 7 * scene.links.size(), nc = 6 * scene.contacts.size();
+    std::vector<Frame> frames(nrow);
     for (size_t r = 0; r < nrow; ++r) {
-      VisualFrame all;
-      for (const auto& t : tracks) {
-        VisualFrame f;
-        t->frame(traj.rows[r].data(), f);
-        all.link_poses.insert(all.link_poses.end(), f.link_poses.begin(), f.link_poses.end());
-        all.contacts.insert(all.contacts.end(), f.contacts.begin(), f.contacts.end());
-        all.points.insert(all.points.end(), f.points.begin(), f.points.end());
-      }
-      frames[r] = std::move(all);
+      const auto& row = frames_csv.rows[r];
+      frames[r].link_poses.assign(row.begin() + 1, row.begin() + 1 + nl);
+      frames[r].contacts.assign(row.begin() + 1 + nl, row.begin() + 1 + nl + nc);
+      frames[r].points.assign(row.begin() + 1 + nl + nc, row.end());
     }
+    const Trajectory& traj = frames_csv;
 
     // link_poses.csv.
     {
@@ -463,7 +484,8 @@ int cmdView(const std::vector<std::string>& args) {
     std::ostringstream js;
     js << "{\"title\":" << jsString(fs::absolute(dir).lexically_normal().filename().string())
        << ",\"dir\":" << jsString(fs::absolute(dir).lexically_normal().string())
-       << ",\"config\":" << jsString(config_path) << ",\"force_scale\":0.01,\"notes\":[";
+       << ",\"visual\":" << jsString(description_path.string())
+       << ",\"force_scale\":0.01,\"notes\":[";
     for (size_t i = 0; i < notes.size(); ++i) js << (i ? "," : "") << jsString(notes[i]);
     js << "],\"links\":[";
     for (size_t i = 0; i < scene.links.size(); ++i) {
@@ -472,7 +494,7 @@ int cmdView(const std::vector<std::string>& args) {
          << ",\"source\":" << jsString(scene.sources[i]) << ",\"shapes\":[";
       for (size_t s = 0; s < l.shapes.size(); ++s) {
         const VisualShape& sh = l.shapes[s];
-        js << (s ? "," : "") << "{\"type\":\"" << shapeTypeName(sh.type)
+        js << (s ? "," : "") << "{\"type\":\"" << visualShapeTypeName(sh.type)
            << "\",\"size\":" << jsonArray(sh.size, 3)
            << ",\"position\":" << jsonArray(sh.position, 3)
            << ",\"quaternion\":" << jsonArray(sh.quaternion, 4)

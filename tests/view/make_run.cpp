@@ -1,10 +1,14 @@
 // view_make_run: writes the output folder of a "run" for the `ocelot view` tests without solving:
-// DIR/config.yaml as `ocelot run` writes it, and DIR/trajectory.csv with the columns of the real
+// DIR/config.yaml as `ocelot run` writes it, DIR/trajectory.csv with the columns of the real
 // problem the config builds (through the plugin registry), filled from its initial guess (the
 // robot standing) and moved: the whole robot walks forward along x at --speed, the shoulders
-// swing, and the feet carry the weight. A full walking solve takes minutes; this takes a second.
+// swing, and the feet carry the weight; and DIR/visual.json and visual.csv, recorded from those
+// rows as `ocelot run` records them (VisualRecorder). --drop REGEX leaves the matching columns
+// out of the trajectory and of what the recorder sees. A full walking solve takes minutes; this
+// takes a second.
 //
 //   view_make_run CONFIG DIR [--set K=V]... [--duration S] [--dt S] [--speed M_PER_S]
+//                 [--drop REGEX]
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -19,6 +23,7 @@
 #include "ocelot/config.hpp"
 #include "ocelot/output.hpp"
 #include "ocelot/registry.hpp"
+#include "ocelot/visual_record.hpp"
 
 namespace fs = std::filesystem;
 using namespace ocelot;
@@ -28,6 +33,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
     std::string config_path, dir;
     std::vector<std::string> sets;
+    std::string drop;
     double duration = 2.0, dt = 0.1, speed = 0.2;
     for (size_t i = 0; i < args.size(); ++i) {
       auto value = [&] {
@@ -42,6 +48,8 @@ int main(int argc, char** argv) {
         dt = std::stod(value());
       else if (args[i] == "--speed")
         speed = std::stod(value());
+      else if (args[i] == "--drop")
+        drop = value();
       else if (config_path.empty())
         config_path = args[i];
       else if (dir.empty())
@@ -96,8 +104,31 @@ int main(int argc, char** argv) {
       times.push_back(t);
       knots.push_back(z);
     }
-    traj.replace(times, knots);
-    std::cout << "wrote " << dir << "/config.yaml and trajectory.csv: " << rows << " rows, "
+    if (drop.empty()) {
+      traj.replace(times, knots);
+      VisualRecorder(dir, s, header).replace(times, knots);
+    } else {
+      const std::regex dropped(drop);
+      std::vector<std::string> kept_header{"time"};
+      std::vector<size_t> kept;  // knot indices
+      for (size_t i = 1; i < header.size(); ++i)
+        if (!std::regex_match(header[i], dropped))
+          kept.push_back(i - 1), kept_header.push_back(header[i]);
+      std::vector<std::vector<double>> kept_knots;
+      std::ofstream out(fs::path(dir) / "trajectory.csv", std::ios::trunc);
+      for (size_t i = 0; i < kept_header.size(); ++i) out << (i ? "," : "") << kept_header[i];
+      out << "\n";
+      out.precision(10);
+      for (size_t k = 0; k < knots.size(); ++k) {
+        kept_knots.emplace_back();
+        out << times[k];
+        for (size_t i : kept) kept_knots.back().push_back(knots[k][i]), out << "," << knots[k][i];
+        out << "\n";
+      }
+      VisualRecorder(dir, s, kept_header).replace(times, kept_knots);
+    }
+    std::cout << "wrote " << dir
+              << "/config.yaml, trajectory.csv, visual.json and visual.csv: " << rows << " rows, "
               << header.size() << " columns\n";
     return 0;
   } catch (const std::exception& e) {

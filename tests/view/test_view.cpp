@@ -1,6 +1,7 @@
 // `ocelot view DIR`, run as a user would, on output folders that view_make_run writes (the real
-// problem's columns, the robot walking forward; see make_run.cpp): the link poses against the
-// robot library's forward kinematics, primitive shapes and capsules, and each bad input.
+// problem's columns, the robot walking forward, recorded as `ocelot run` records it; see
+// make_run.cpp): the link poses against the robot library's forward kinematics, primitive shapes
+// and capsules, each bad input, and that neither view nor plot loads a plugin a run names.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -304,23 +305,25 @@ TEST_F(View, IcubIsDrawnWithCapsules) {
   EXPECT_GT(hi, 0.8);
 }
 
-TEST_F(View, DirWithoutTrajectoryIsAnError) {
+TEST_F(View, DirWithoutVisualIsAnError) {
   const Result r = view(dir_);
   EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(contains(r.out, (dir_ / "trajectory.csv").string() + " not found")) << r.out;
+  EXPECT_TRUE(
+      contains(r.out, (dir_ / "visual.json").string() + " not found: DIR must be the output"))
+      << r.out;
   const Result none = view(dir_ / "nowhere");
   EXPECT_EQ(none.code, 1);
   EXPECT_TRUE(contains(none.out, "is not a directory")) << none.out;
 }
 
-TEST_F(View, TruncatedTrajectoryIsReplayedUpToItsLastCompleteRow) {
+TEST_F(View, TruncatedVisualFramesAreReplayedUpToTheLastCompleteRow) {
   const fs::path d = makeRun(kLynx);
-  std::string text = readFile(d / "trajectory.csv");
+  std::string text = readFile(d / "visual.csv");
   text.resize(text.size() - 300);  // the last row cut in the middle
-  std::ofstream(d / "trajectory.csv", std::ios::binary | std::ios::trunc) << text;
+  std::ofstream(d / "visual.csv", std::ios::binary | std::ios::trunc) << text;
   const Result r = view(d);
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(contains(r.out, "trajectory.csv is truncated: its last line is incomplete (line 22:"))
+  EXPECT_TRUE(contains(r.out, "visual.csv is truncated: its last line is incomplete (line 22:"))
       << r.out;
   EXPECT_TRUE(contains(r.out, "replaying what is there, 20 complete rows (t = 0 .. 1.9 s)"))
       << r.out;
@@ -329,21 +332,8 @@ TEST_F(View, TruncatedTrajectoryIsReplayedUpToItsLastCompleteRow) {
 }
 
 TEST_F(View, TrajectoryWithoutContactColumnsShowsTheRobotWithoutForces) {
-  const fs::path d = makeRun(kLynx);
-  const Csv t = readCsv(d / "trajectory.csv");
-  const std::regex contact("(left|right)_[0-9]+_u?[pf][xyz]");
-  std::vector<size_t> keep;
-  for (size_t i = 0; i < t.header.size(); ++i)
-    if (!std::regex_match(t.header[i], contact)) keep.push_back(i);
-  ASSERT_LT(keep.size(), t.header.size() - 40);
-  std::ofstream out(d / "trajectory.csv", std::ios::trunc);
-  for (size_t i = 0; i < keep.size(); ++i) out << (i ? "," : "") << t.header[keep[i]];
-  out << "\n";
-  for (const auto& row : t.rows) {
-    for (size_t i = 0; i < keep.size(); ++i) out << (i ? "," : "") << row[keep[i]];
-    out << "\n";
-  }
-  out.close();
+  const fs::path d = makeRun(kLynx, "--drop '(left|right)_[0-9]+_u?[pf][xyz]'");
+  ASSERT_FALSE(contains(readFile(d / "trajectory.csv"), "left_0_fz"));
   const Result r = view(d);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(contains(r.out, "note: robot: the trajectory has no contact force columns")) << r.out;
@@ -357,16 +347,38 @@ TEST_F(View, TrajectoryWithoutContactColumnsShowsTheRobotWithoutForces) {
       << data.substr(data.find("\"contact_frames\""), 200);
 }
 
-TEST_F(View, UrdfGoneSinceTheRunIsAnErrorNamingTheKeyAndThePath) {
+// The run recorded everything the page needs: the URDF (or any file the config names) may be
+// gone since.
+TEST_F(View, NeedsNoFileTheRunsConfigNames) {
   fs::copy_file(kSource + "/robots/lynx/model.urdf", dir_ / "lynx.urdf");
   const fs::path d = makeRun(kLynx, "--set robot.urdf=" + (dir_ / "lynx.urdf").string());
-  ASSERT_TRUE(contains(readFile(d / "config.yaml"), (dir_ / "lynx.urdf").string()));
   fs::remove(dir_ / "lynx.urdf");
+  fs::remove(d / "config.yaml");
   const Result r = view(d);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(contains(r.out, "(config key robot.urdf)")) << r.out;
-  EXPECT_TRUE(contains(r.out, "URDF file '" + (dir_ / "lynx.urdf").string() + "' does not exist"))
-      << r.out;
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(contains(r.out, "27 links drawn")) << r.out;
+}
+
+// Viewing or plotting someone else's run directory runs none of their code: view used to load
+// every library in the plugin_path of DIR/config.yaml.
+TEST_F(View, ViewAndPlotNeverLoadAPluginTheRunNames) {
+  const fs::path d = makeRun(kLynx);
+  {
+    std::ofstream config(d / "config.yaml", std::ios::app);
+    config << "plugin_path: [" << OCELOT_MARKER_PLUGIN_DIR << "]\n";
+  }
+  const fs::path marker = dir_ / "loaded";
+  const std::string env = "OCELOT_TEST_MARKER=" + marker.string();
+  // The marker plugin works: listing the plugins of its folder (which loads them) leaves the mark.
+  const Result v =
+      run(env + " OCELOT_PLUGIN_PATH=" + OCELOT_MARKER_PLUGIN_DIR + " " + OCELOT_CLI + " plugins");
+  ASSERT_TRUE(fs::exists(marker)) << v.out;
+  fs::remove(marker);
+  const Result r = view(d, env);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(fs::exists(marker)) << "ocelot view loaded the run's plugin";
+  run(env + " " + OCELOT_CLI + " plot " + d.string());
+  EXPECT_FALSE(fs::exists(marker)) << "ocelot plot loaded the run's plugin";
 }
 
 TEST_F(View, MissingThreeJsSaysHowToInstallIt) {
@@ -378,32 +390,78 @@ TEST_F(View, MissingThreeJsSaysHowToInstallIt) {
   EXPECT_TRUE(contains(r.out, "scripts/install-deps.sh")) << r.out;
 }
 
-TEST_F(View, RunWithoutConfigYamlNeedsConfig) {
+// A run without visual.json (an older ocelot): the message says to run it again; --config, which
+// used to rebuild the setup from a config's plugins, is refused.
+TEST_F(View, RunWithoutVisualRecordSaysToRunAgain) {
   const fs::path d = makeRun(kLynx);
-  fs::remove(d / "config.yaml");
+  fs::remove(d / "visual.json");
   const Result r = view(d);
   EXPECT_EQ(r.code, 1);
-  EXPECT_TRUE(contains(r.out, "config.yaml not found")) << r.out;
-  EXPECT_TRUE(contains(r.out, "--config CONFIG")) << r.out;
+  EXPECT_TRUE(contains(r.out, "visual.json not found: 'ocelot run' records it")) << r.out;
+  EXPECT_TRUE(contains(r.out, "ocelot run " + (d / "config.yaml").string() + " --output")) << r.out;
   const Result with = run(std::string(OCELOT_CLI) + " view " + d.string() + " --config " + kLynx);
-  EXPECT_EQ(with.code, 0) << with.out;
+  EXPECT_EQ(with.code, 1);
+  EXPECT_TRUE(contains(with.out, "--config is no longer taken")) << with.out;
 }
 
-// `ocelot run` writes DIR/config.yaml (overrides applied, config_dir the original's directory),
-// which builds again; a setup with nothing visual cannot be viewed.
-TEST_F(View, RunWritesItsConfigAndNothingVisualIsAnError) {
+// Damaged or hostile records are refused with the file and the key, and their strings never
+// reach the page unescaped.
+TEST_F(View, BadVisualRecordIsAnErrorNamingTheKey) {
+  const fs::path d = makeRun(kLynx);
+  const std::string good = readFile(d / "visual.json");
+  auto viewWith = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    std::ofstream(d / "visual.json", std::ios::trunc) << text;
+    return view(d);
+  };
+  Result r = viewWith("\"type\": \"box\"", "\"type\": \"cone\"");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(contains(r.out, "visual.json: links.0.shapes.0.type: 'cone' is not box")) << r.out;
+  r = viewWith("\"size\": [0.12, 0.2, 0.1]", "\"size\": [0.12, \"x\", 0.1]");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(contains(r.out, "links.0.shapes.0.size.1: expected a finite number")) << r.out;
+  r = viewWith("\"format\": \"ocelot-visual 1\"", "\"format\": \"ocelot-visual 9\"");
+  EXPECT_TRUE(contains(r.out, "format: expected \"ocelot-visual 1\"")) << r.out;
+  r = viewWith("{\"name\": \"root_link\"", "{\"name\": \"root_link</script><script>alert(1)//\"");
+  EXPECT_EQ(r.code, 1);  // the columns of visual.csv no longer match
+  EXPECT_TRUE(contains(r.out, "visual.csv does not match")) << r.out;
+  r = viewWith("\"notes\": [", "\"notes\": [\"</script><script>alert(1)</script>\"");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(contains(readFile(d / "replay.html"), "</script><script>alert(1)"));
+  r = viewWith("{", "[");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(contains(r.out, (d / "visual.json").string() + ":")) << r.out;
+}
+
+// `ocelot run` records visual.json as it starts and visual.csv with trajectory.csv, row for row;
+// a setup with nothing visual cannot be viewed.
+TEST_F(View, RunRecordsTheVisualsAndNothingVisualIsAnError) {
   const fs::path d = dir_ / "di";
   const Result r = run(std::string(OCELOT_CLI) + " run " + kSource +
                        "/examples/double_integrator.yaml --output " + d.string() +
                        " --set horizon.intervals=10 --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
-  const std::string config = readFile(d / "config.yaml");
-  EXPECT_TRUE(contains(config, "config_dir: " + kSource + "/examples")) << config;
-  EXPECT_TRUE(contains(config, "--set 'horizon.intervals=10'")) << config;
-  EXPECT_TRUE(std::regex_search(config, std::regex("intervals: 10\\b"))) << config;
-  const Result v = run(std::string(OCELOT_CLI) + " validate " + (d / "config.yaml").string());
-  EXPECT_EQ(v.code, 0) << v.out;
+  EXPECT_TRUE(contains(readFile(d / "visual.json"), "\"links\": [\n  ]"))
+      << readFile(d / "visual.json");
   const Result w = view(d);
   EXPECT_EQ(w.code, 1);
   EXPECT_TRUE(contains(w.out, "can be drawn: no resource or component")) << w.out;
+
+  // lynx, one short horizon and a few solver iterations: the rows, not the solve, are checked.
+  const fs::path l = dir_ / "lynx";
+  const Result lr = run(std::string(OCELOT_CLI) + " run " + kLynx + " --output " + l.string() +
+                        " --single-horizon --quiet --set horizon.intervals=3"
+                        " --set solver.options.max_iter=2");
+  ASSERT_TRUE(fs::exists(l / "visual.json")) << lr.out;
+  const Csv traj = readCsv(l / "trajectory.csv");
+  const Csv frames = readCsv(l / "visual.csv");
+  ASSERT_EQ(frames.rows.size(), traj.rows.size()) << lr.out;
+  ASSERT_EQ(frames.rows.size(), 4u) << lr.out;
+  for (size_t k = 0; k < traj.rows.size(); ++k) EXPECT_EQ(frames.rows[k][0], traj.rows[k][0]);
+  EXPECT_EQ(frames.header[1], "link.root_link_x");
+  const Result lv = view(l);
+  EXPECT_EQ(lv.code, 0) << lv.out;
 }

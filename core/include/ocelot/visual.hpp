@@ -2,8 +2,9 @@
 // What `ocelot view DIR` draws (docs/viewer.md). A resource or a problem component that can show
 // itself implements Visual: given the columns of a run's trajectory.csv it returns a VisualTrack,
 // which describes the geometry once (links made of primitive shapes, contact points, marker
-// points) and turns each trajectory row into poses and positions in the world. The kinematics
-// stay with the plugin; the core only collects tracks and writes the files and the page.
+// points) and turns each trajectory row into poses and positions in the world. `ocelot run`
+// records both as it goes (visual_record.hpp); the viewer reads only that record, so the
+// kinematics stay with the plugin and no plugin runs when a run is viewed.
 #include <memory>
 #include <string>
 #include <vector>
