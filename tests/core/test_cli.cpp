@@ -177,14 +177,20 @@ TEST(Cli, InterruptedMpcRunLeavesValidFiles) {
   argv.push_back(nullptr);
   pid_t pid;
   ASSERT_EQ(posix_spawn(&pid, OCELOT_CLI, nullptr, nullptr, argv.data(), environ), 0);
-  // Wait until a few iterations are on disk, then interrupt.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (countOccurrences(readFile(dir / "summary.json"), "\"solver_iterations\"") >= 4) break;
+  // Wait until a few iterations are on disk, then interrupt. No deadline (a loaded
+  // host or a sanitizer is slower, never wrong): the run is 1000 s long, and ctest's
+  // timeout bounds a hang. A run that ends early is reported as such.
+  int status = 0;
+  bool exited = false;
+  while (countOccurrences(readFile(dir / "summary.json"), "\"solver_iterations\"") < 4) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  ASSERT_FALSE(exited) << "ocelot ended before its fourth iteration";
   kill(pid, SIGINT);
-  int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status)) << "ocelot did not exit cleanly on SIGINT";
   EXPECT_EQ(WEXITSTATUS(status), 130);

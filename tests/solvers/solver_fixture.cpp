@@ -87,8 +87,9 @@ void expectOptimum(const TestNlp& nlp, const SolveResult& r, double f_tol, doubl
   for (size_t i = 0; i < nlp.x_star.size(); ++i)
     EXPECT_NEAR(r.solution.x[i], nlp.x_star[i], x_tol) << "x[" << i << "]";
   EXPECT_GT(r.iterations, 0);
-  EXPECT_GE(r.eval_time_s, 0.0);
-  EXPECT_GE(r.solve_time_s, r.eval_time_s);
+  // The times are reported (never compared: the host's load decides them).
+  EXPECT_TRUE(std::isfinite(r.eval_time_s) && r.eval_time_s >= 0.0) << r.eval_time_s;
+  EXPECT_TRUE(std::isfinite(r.solve_time_s) && r.solve_time_s >= 0.0) << r.solve_time_s;
   std::cout << describe(nlp.name(), r) << "\n";
 }
 

@@ -138,12 +138,12 @@ TEST_F(IpoptTest, RequestStopFromAnotherThreadInterrupts) {
   auto solver = makeSolver("ipopt");
   BoundedRosenbrock nlp;
   std::atomic<bool> solving{false}, stop_sent{false};
-  // The third objective evaluation waits (at most 10 s) for the other thread's request.
+  // The third objective evaluation waits for the other thread's request (no deadline:
+  // the stopper always sends it once `solving` is set; ctest's timeout bounds a hang).
   nlp.on_objective = [&](int calls) {
     if (calls != 3) return;
     solving = true;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (!stop_sent && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
+    while (!stop_sent) std::this_thread::yield();
   };
   std::thread stopper([&] {
     while (!solving) std::this_thread::yield();
@@ -244,12 +244,13 @@ TEST_F(IpoptTest, MaxWallTimeStopsTheSolveLikeAnIterationLimit) {
   ASSERT_EQ(warm.solution.x.size(), cold.solution.x.size());
   for (size_t i = 0; i < cold.solution.x.size(); ++i)
     EXPECT_NEAR(warm.solution.x[i], cold.solution.x[i], 1e-6);
-  // Each solve has its own clock, started by the solve (hs071 takes ~10 ms).
-  auto bounded = makeSolver("ipopt", "{options: {max_wall_time: 0.5}}");
-  for (int i = 0; i < 2; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(600));
-    EXPECT_TRUE(solveSucceeded(bounded->solve(nlp, nullptr).status)) << "solve " << i;
-  }
+  // Each solve has its own clock, started by the solve: a solve after a pause longer
+  // than the limit still converges. hs071 takes ~10 ms: a limit 300 times that leaves
+  // the host's load (or a sanitizer) no say in the result.
+  auto bounded = makeSolver("ipopt", "{options: {max_wall_time: 3.0}}");
+  EXPECT_TRUE(solveSucceeded(bounded->solve(nlp, nullptr).status)) << "solve 0";
+  std::this_thread::sleep_for(std::chrono::milliseconds(3100));
+  EXPECT_TRUE(solveSucceeded(bounded->solve(nlp, nullptr).status)) << "solve 1";
   std::string msg = configError("{options: {max_wall_time: -1}}");
   EXPECT_NE(msg.find("max_wall_time takes a number of seconds above 0"), std::string::npos) << msg;
   EXPECT_NE(msg.find("options"), std::string::npos) << msg;

@@ -236,8 +236,16 @@ TEST(CentroidalMomentum, PerKnotTiming) {
   const double tref =
       std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / ref_reps;
   std::cout << "  (the same Hessian by forward AD: " << tref << " ns)\n";
-  EXPECT_LT(th, 20000.0);  // generous: a few hundred ns expected
-  (void)out;
+  // No wall-clock bound (the host's load decides it): the repeated calls must
+  // leave the same values as one call on fresh data.
+  std::vector<double> out1(out.size()), jac1(jac.size()), hes1(hes.size());
+  auto fresh = f.createData();
+  f.evaluate(z.data(), KnotContext(), fresh.get(), out1.data());
+  f.jacobian(z.data(), KnotContext(), fresh.get(), jac1.data());
+  f.hessian(z.data(), KnotContext(), fresh.get(), w.data(), hes1.data());
+  EXPECT_EQ(out, out1);
+  EXPECT_EQ(jac, jac1);
+  EXPECT_EQ(hes, hes1);
 }
 
 }  // namespace

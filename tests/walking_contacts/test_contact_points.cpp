@@ -631,7 +631,18 @@ TEST(ContactPoints, PerKnotTiming) {
     std::cout << "contact_points per knot (" << items.size() << " functions, "
               << (resources.empty() ? "flat ground" : "smooth step") << "): evaluate " << te
               << " us, jacobian " << tj << " us, hessian " << th << " us\n";
-    EXPECT_LT(te + tj + th, 5000.0);  // generous bound; tens of microseconds expected
+    // No wall-clock bound (the host's load decides it): the repeated calls must
+    // leave the same values as one call on fresh data.
+    for (Item& it : items) {
+      auto fresh = it.f->createData();
+      std::vector<double> out(it.out.size()), jac(it.jac.size()), hes(it.hes.size());
+      it.f->evaluate(it.z.data(), KnotContext(), fresh.get(), out.data());
+      it.f->jacobian(it.z.data(), KnotContext(), fresh.get(), jac.data());
+      it.f->hessian(it.z.data(), KnotContext(), fresh.get(), it.w.data(), hes.data());
+      EXPECT_EQ(it.out, out) << it.f->name();
+      EXPECT_EQ(it.jac, jac) << it.f->name();
+      EXPECT_EQ(it.hes, hes) << it.f->name();
+    }
   }
 }
 

@@ -492,7 +492,18 @@ TEST(RobotConstraintsBenchmark, PerKnotJacobianAndHessianOnIcub) {
       "value + jacobian + hessian %.2f us per knot\n",
       total, total_with_values);
   RecordProperty("us_per_knot_jacobian_hessian", std::to_string(total));
-  EXPECT_GT(total, 0.0);
+  // No wall-clock bound (the host's load decides it): after the alternating calls
+  // (the last at zb), the values at zb equal those of one call on fresh data.
+  for (auto& t : fns) {
+    auto fresh = t.fn.f->createData();
+    std::vector<double> out(t.out.size()), jac(t.jac.size()), hes(t.hes.size());
+    t.fn.f->evaluate(t.zb.data(), KnotContext{}, fresh.get(), out.data());
+    t.fn.f->jacobian(t.zb.data(), KnotContext{}, fresh.get(), jac.data());
+    t.fn.f->hessian(t.zb.data(), KnotContext{}, fresh.get(), t.w.data(), hes.data());
+    EXPECT_EQ(t.out, out) << t.fn.f->name();
+    EXPECT_EQ(t.jac, jac) << t.fn.f->name();
+    EXPECT_EQ(t.hes, hes) << t.fn.f->name();
+  }
 }
 
 }  // namespace
