@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <sstream>
 
 #include "ocelot/error.hpp"
 
@@ -68,7 +69,41 @@ PrimalDual restPlan(TranscribedNlp& nlp) {
   return rest;
 }
 
+std::string number(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 }  // namespace
+
+int mpcIterationCount(const MpcSettings& settings, double dt) {
+  const int limit = MpcSettings::kMaxRunIterations;
+  if (settings.max_iterations > 0) {
+    if (settings.max_iterations > limit)
+      throw ConfigError("mpc: max_iterations " + std::to_string(settings.max_iterations) +
+                        " is more than the limit of " + std::to_string(limit) + " iterations");
+    return settings.max_iterations;
+  }
+  const double step = settings.apply_intervals * dt;  // simulated seconds per iteration
+  if (!(step > 0) || !std::isfinite(step))
+    throw ConfigError("mpc: apply_intervals * dt must be a positive time, not " + number(step) +
+                      " s");
+  if (!std::isfinite(settings.duration))
+    throw ConfigError("mpc: duration must be a finite number of seconds, not " +
+                      number(settings.duration));
+  // In double: an int would wrap for a long duration and give a silent run of 0 iterations.
+  const double count = std::round(settings.duration / step);
+  if (!(count >= 1))
+    throw ConfigError(
+        "mpc: duration " + number(settings.duration) +
+        " s gives no iteration (one iteration runs apply_intervals * dt = " + number(step) + " s)");
+  if (!(count <= limit))
+    throw ConfigError("mpc: duration " + number(settings.duration) + " s gives " + number(count) +
+                      " iterations of " + number(step) + " s, more than the limit of " +
+                      std::to_string(limit));
+  return static_cast<int>(count);
+}
 
 MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& settings,
                  const std::vector<std::shared_ptr<MpcHook>>& hooks, const MpcObserver& observer,
@@ -76,9 +111,7 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
   const OcpProblem& problem = nlp.problem();
   const double dt = problem.horizon.dt;
   const int apply = settings.apply_intervals;
-  const int iterations = settings.max_iterations > 0
-                             ? settings.max_iterations
-                             : static_cast<int>(std::lround(settings.duration / (apply * dt)));
+  const int iterations = mpcIterationCount(settings, dt);
   auto ctx = std::make_unique<Context>(nlp);
   for (auto& h : hooks) h->onStart(*ctx);
 

@@ -586,3 +586,33 @@ TEST(Mpc, HooksUpdateReferencesBetweenIterations) {
   EXPECT_THROW(s.problem->component("tracking").setRuntimeParameter("reference", {1, 2}),
                ConfigError);
 }
+
+// A duration whose iteration count does not fit an int (or is no count at all) is an error
+// of the driver itself, not a wrapped count and a "success" of 0 iterations.
+TEST(Mpc, ADurationOfTooManyOrNoIterationsIsAnError) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml");
+  auto nlp = s.transcription->transcribe(s.problem);
+  const double dt = s.problem->horizon.dt;  // 0.05 s, apply_intervals 1
+  struct Case {
+    double duration;
+    const char* expected;
+  };
+  for (const Case& c : {Case{1e12, "more than the limit of 1000000"},
+                        Case{107374182.4, "more than the limit"},  // 2^31 iterations
+                        Case{kInf, "must be a finite number of seconds, not inf"},
+                        Case{std::nan(""), "must be a finite number of seconds"},
+                        Case{0.01, "gives no iteration"}, Case{-1.0, "gives no iteration"}}) {
+    MpcSettings settings = s.mpc;
+    settings.duration = c.duration;
+    expectErrorContaining<ConfigError>([&] { mpcIterationCount(settings, dt); },
+                                       {"mpc: ", c.expected});
+    expectErrorContaining<ConfigError>(
+        [&] { runMpc(*nlp, *s.solver, settings, s.hooks, nullptr, nullptr); },
+        {"mpc: ", c.expected});
+  }
+  MpcSettings settings = s.mpc;
+  settings.duration = 0.1;
+  EXPECT_EQ(mpcIterationCount(settings, dt), 2);
+  settings.max_iterations = MpcSettings::kMaxRunIterations + 1;
+  expectErrorContaining<ConfigError>([&] { mpcIterationCount(settings, dt); }, {"max_iterations"});
+}

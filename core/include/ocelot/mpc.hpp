@@ -93,7 +93,14 @@ struct MpcSettings {
   int feasible_iterate_after_failures = 0;
   static constexpr double kRestTolerance = 1e-6;
   static constexpr double kFeasibleTolerance = 1e-4;
+  // More iterations than this in one run is a setting error, not a run.
+  static constexpr int kMaxRunIterations = 1000000;
 };
+
+// The iterations a run makes: max_iterations when positive, else duration / (apply_intervals *
+// dt) rounded. Throws ConfigError naming mpc.duration when that is not a count from 1 to
+// MpcSettings::kMaxRunIterations (a duration of .inf, 1e12 or 0.001 s).
+int mpcIterationCount(const MpcSettings& settings, double dt);
 
 // Called after each iteration (after the hooks) with the executed knot vectors
 // (each a full knot vector z), their times, and the record.
