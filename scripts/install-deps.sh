@@ -6,7 +6,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libboost-dev
   coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libsundials-dev
   liburdfdom-dev
-  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev nlohmann-json3-dev
   gnuplot-nox
   chromium
   libopenblas0-serial

@@ -28,6 +28,7 @@
 #include "commands.hpp"
 #include "ocelot/csv_fields.hpp"
 #include "ocelot/error.hpp"
+#include "ocelot/output.hpp"
 #include "ocelot/params.hpp"
 
 namespace fs = std::filesystem;
@@ -536,15 +537,6 @@ std::string gnuplotScript(const Figure& f) {
   os << "  unset multiplot\n  set output\n}\n";
   return os.str();
 }
-
-// The file names of every figure, to remove stale ones of a figure that is skipped this time.
-const std::vector<std::pair<std::string, std::vector<std::string>>> kFigureFiles = {
-    {"contact_point", {"contact_point.dat"}},
-    {"com_position", {"com_position.dat"}},
-    {"angular_momentum", {"angular_momentum.dat"}},
-    {"contact_phases", {"contact_phases.dat", "contact_forces.dat"}},
-    {"mpc_timing", {"mpc_timing.dat"}},
-};
 
 struct Foot {
   std::string name;
@@ -1071,7 +1063,7 @@ int cmdPlot(const std::vector<std::string>& args) {
     std::error_code ec;
     fs::create_directories(out_dir, ec);
     if (ec) throw Error("plot: cannot create " + out_dir.string() + ": " + ec.message());
-    for (const auto& [name, files] : kFigureFiles) {  // stale files of skipped figures
+    for (const auto& [name, files] : plotFigureFiles()) {  // stale files of skipped figures
       if (std::any_of(figures.begin(), figures.end(),
                       [&](const Figure& f) { return f.name == name; }))
         continue;

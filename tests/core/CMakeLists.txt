@@ -33,8 +33,10 @@ add_executable(core_tests
   test_cli.cpp
   test_mpc.cpp
   test_conditioning.cpp
-  test_file.cpp)
-target_link_libraries(core_tests PRIVATE ocelot_core GTest::gtest_main)
+  test_file.cpp
+  test_output.cpp)
+find_package(nlohmann_json 3 REQUIRED)  # tests only: a strict parser of summary.json
+target_link_libraries(core_tests PRIVATE ocelot_core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(core_tests PRIVATE
   OCELOT_TEST_PLUGIN_DIR="${test_plugin_dir}"
   OCELOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
