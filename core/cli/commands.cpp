@@ -1,5 +1,7 @@
 #include "commands.hpp"
 
+#include <signal.h>
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -7,6 +9,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "ocelot/conditioning.hpp"
@@ -24,11 +27,39 @@ namespace ocelot::cli {
 namespace {
 
 std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};  // the first signal that stopped the run
 NlpSolver* g_solver = nullptr;
 
-extern "C" void onSignal(int) {
+extern "C" void onSignal(int signal) {
+  int none = 0;
+  g_signal.compare_exchange_strong(none, signal);
   g_stop.store(true);
   if (g_solver) g_solver->requestStop();
+}
+
+// SIGINT and SIGTERM stop a run after the iteration under way, with its files complete; a file
+// larger than RLIMIT_FSIZE is a write error that names the file, not a kill.
+void installSignalHandlers() {
+  struct sigaction action {};
+  action.sa_handler = onSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+  std::signal(SIGXFSZ, SIG_IGN);
+}
+
+// 128 + the signal, as a shell reports a process killed by it: 130 for SIGINT, 143 for SIGTERM.
+int interruptedExitCode() {
+  const int signal = g_signal.load();
+  return 128 + (signal ? signal : SIGINT);
+}
+
+std::string interruptionNote() {
+  const int signal = g_signal.load();
+  if (signal == SIGINT) return "; interrupted by SIGINT";
+  if (signal == SIGTERM) return "; interrupted by SIGTERM";
+  return signal ? "; interrupted by signal " + std::to_string(signal) : "; interrupted";
 }
 
 struct Options {
@@ -44,6 +75,7 @@ struct Options {
 Options parse(const std::vector<std::string>& args, const std::vector<std::string>& allowed,
               bool wants_config, const char* command) {
   Options o;
+  std::map<std::string, std::string> given;  // single-valued option -> its first use
   auto allowedOpt = [&](const std::string& a) {
     return std::find(allowed.begin(), allowed.end(), a) != allowed.end();
   };
@@ -54,6 +86,14 @@ Options parse(const std::vector<std::string>& args, const std::vector<std::strin
         throw ConfigError(std::string(command) + ": " + a + " needs a value");
       return args[++i];
     };
+    if (a != "--set" && a != "--help" && allowedOpt(a)) {  // only --set may repeat
+      const bool takes_value = a == "--output" || a == "--seed";
+      const std::string use = takes_value && i + 1 < args.size() ? a + " " + args[i + 1] : a;
+      if (given.count(a))
+        throw ConfigError(std::string(command) + ": " + a + " is given twice (" + given[a] +
+                          ", then " + use + "); give it once");
+      given[a] = use;
+    }
     if (a == "--help" || a == "-h") {
       o.help = true;
     } else if (a.rfind("--", 0) == 0 && !allowedOpt(a)) {
@@ -347,7 +387,10 @@ int cmdRun(const std::vector<std::string>& args) {
                    "whole plan). Writes DIR/trajectory.csv, DIR/summary.json and DIR/visual.csv\n"
                    "as it goes (see docs/output-formats.md), DIR/config.yaml, the config with\n"
                    "the overrides applied, and DIR/visual.json (visual.* for 'ocelot view DIR').\n"
-                   "Ctrl-C stops cleanly with the files valid.\n";
+                   "Ctrl-C or SIGTERM stops after the iteration under way with the files valid\n"
+                   "(exit 130 or 143). A run first removes the files ocelot wrote of an earlier\n"
+                   "run in DIR, and holds DIR/.ocelot.lock: a second run into DIR is refused\n"
+                   "(docs/reliability.md).\n";
       return 0;
     }
     if (o.output.empty()) throw ConfigError("run: missing --output DIR");
@@ -362,25 +405,34 @@ int cmdRun(const std::vector<std::string>& args) {
                         "' handles at most " + std::to_string(cap.max_variables) +
                         " variables; this problem has " +
                         std::to_string(nlp->structure().num_variables));
+    if (o.single_horizon) s.has_mpc = false;
+    if (s.has_mpc) mpcIterationCount(s.mpc, s.problem->horizon.dt);  // before DIR is touched
     fs::create_directories(o.output);
+    // Held until the process ends: a second run into DIR refuses instead of mixing files.
+    const OutputDirLock output_lock(o.output);
+    removeRunOutputs(o.output);
+    g_solver = s.solver.get();
+    installSignalHandlers();
+    // summary.json last: when it exists, trajectory.csv holds the rows it counts.
     const std::string traj_path = (fs::path(o.output) / "trajectory.csv").string();
     const std::string summary_path = (fs::path(o.output) / "summary.json").string();
     writeFileAtomic((fs::path(o.output) / "config.yaml").string(), runConfigYaml(c, o));
     TrajectoryCsv traj(traj_path, s.problem->layout);
     VisualRecorder visual(o.output, s, traj.header());  // for `ocelot view`, which loads no plugin
     SummaryData summary;
-    if (o.single_horizon) s.has_mpc = false;
     summary.is_mpc = s.has_mpc;
     writeFileAtomic(summary_path, summaryJson(summary));
-
-    g_solver = s.solver.get();
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
 
     const int nz = s.problem->layout.knotSize();
     int exit_code = 0;
     if (!s.has_mpc) {
-      SolveResult r = s.solver->solve(*nlp, nullptr);
+      SolveResult r;
+      if (g_stop.load()) {
+        r.status = SolveStatus::Interrupted;
+        r.message = "interrupted before the solve";
+      } else {
+        r = s.solver->solve(*nlp, nullptr);
+      }
       const int N = nlp->numKnots();
       std::vector<std::vector<double>> knots(N, std::vector<double>(nz));
       std::vector<double> times(N);
@@ -391,6 +443,7 @@ int cmdRun(const std::vector<std::string>& args) {
         }
         traj.replace(times, knots);
         visual.replace(times, knots);
+        summary.trajectory_rows = traj.rows();
         auto v = nlp->maxViolation(r.solution.x.data());
         summary.max_constraint_violation = v.value;
         summary.worst_constraint = v.where;
@@ -410,7 +463,7 @@ int cmdRun(const std::vector<std::string>& args) {
         std::cerr << "ocelot: solve failed (" << summary.status << "): " << r.message
                   << "\n  worst constraint: " << summary.worst_constraint << " (violation "
                   << summary.max_constraint_violation << ")\n";
-        exit_code = r.status == SolveStatus::Interrupted ? 130 : 1;
+        exit_code = r.status == SolveStatus::Interrupted ? interruptedExitCode() : 1;
       }
     } else {
       double total_time = 0;
@@ -418,8 +471,9 @@ int cmdRun(const std::vector<std::string>& args) {
       auto observer = [&](const std::vector<std::vector<double>>& knots,
                           const std::vector<double>& times, const MpcIterationRecord& rec,
                           const MpcContext& ctx) {
-        traj.append(times, knots);
+        traj.append(times, knots);  // both durable before summary.json counts their rows
         visual.append(times, knots);
+        summary.trajectory_rows = traj.rows();
         summary.mpc_iterations.push_back(rec);
         total_time += rec.solve_time_s;
         total_iters += rec.solver_iterations;
@@ -452,18 +506,21 @@ int cmdRun(const std::vector<std::string>& args) {
         }
       };
       MpcResult res = runMpc(*nlp, *s.solver, s.mpc, s.hooks, observer, &g_stop);
+      // The tally is of the iterations written (an interrupted or final failed solve ran no
+      // knots and is not among them).
       int failed = 0;
-      for (const auto& r : res.iterations)
+      for (const auto& r : summary.mpc_iterations)
         if (!solveSucceeded(r.status)) ++failed;
       summary.status = res.interrupted      ? "interrupted"
                        : res.plan_exhausted ? "plan_exhausted"
                        : failed == 0        ? "success"
                                             : "completed_with_failures";
-      summary.message = std::to_string(res.iterations.size()) + " MPC iterations, " +
+      summary.message = std::to_string(summary.mpc_iterations.size()) + " MPC iterations, " +
                         std::to_string(failed) + " failed";
+      if (res.interrupted) summary.message += interruptionNote();
       if (res.plan_exhausted) summary.message += "; " + res.message;
       writeFileAtomic(summary_path, summaryJson(summary));
-      if (res.interrupted) exit_code = 130;
+      if (res.interrupted) exit_code = interruptedExitCode();
       if (res.plan_exhausted) {
         std::cerr << "ocelot run: " << res.message << "\n";
         exit_code = 1;

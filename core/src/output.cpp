@@ -15,6 +15,7 @@
 
 #include "ocelot/csv_fields.hpp"
 #include "ocelot/error.hpp"
+#include "ocelot/visual_record.hpp"
 
 namespace fs = std::filesystem;
 
@@ -340,7 +341,10 @@ std::vector<std::string> removeRunOutputs(const std::string& dir) {
   std::vector<std::string> removed;
   // summary.json first: until the new one is written there is none to pair with stale rows.
   removeNamed(dir, {"summary.json"}, removed);
-  removeNamed(dir, {"trajectory.csv", "config.yaml", "link_poses.csv", "replay.html"}, removed);
+  removeNamed(dir,
+              {"trajectory.csv", "config.yaml", VisualRecorder::kDescriptionFile,
+               VisualRecorder::kFramesFile, "link_poses.csv", "replay.html"},
+              removed);
   const fs::path plots = fs::path(dir) / "plots";
   std::error_code ec;
   if (fs::is_directory(fs::symlink_status(plots, ec))) {

@@ -218,15 +218,16 @@ TEST(OutputFiles, TheOutputFolderLockRefusesASecondHolder) {
 TEST(OutputFiles, RemoveRunOutputsRemovesOnlyOcelotsFiles) {
   const fs::path dir = freshDir("stale");
   fs::create_directories(dir / "plots");
-  for (const char* f : {"summary.json", "trajectory.csv", "config.yaml", "link_poses.csv",
-                        "replay.html", "summary.json.tmp123", "trajectory.csv.tmp45.2", "notes.txt",
-                        "summary.json.bak", "trajectory.csv.tmpx", "plots/com_position.png",
-                        "plots/com_position.svg", "plots/com_position.gp",
-                        "plots/contact_forces.dat", "plots/mpc_timing.dat", "plots/my_figure.png"})
+  for (const char* f :
+       {"summary.json", "trajectory.csv", "config.yaml", "visual.json", "visual.csv",
+        "link_poses.csv", "replay.html", "summary.json.tmp123", "trajectory.csv.tmp45.2",
+        "notes.txt", "summary.json.bak", "trajectory.csv.tmpx", "plots/com_position.png",
+        "plots/com_position.svg", "plots/com_position.gp", "plots/contact_forces.dat",
+        "plots/mpc_timing.dat", "plots/my_figure.png"})
     std::ofstream(dir / f) << "x";
   fs::create_directories(dir / "results");
   const auto removed = removeRunOutputs(dir.string());
-  EXPECT_EQ(removed.size(), 12u);
+  EXPECT_EQ(removed.size(), 14u);
   EXPECT_EQ(removed.front(), (dir / "summary.json").string());
   EXPECT_EQ(filesIn(dir), (std::vector<std::string>{"notes.txt", "plots", "results",
                                                     "summary.json.bak", "trajectory.csv.tmpx"}));
