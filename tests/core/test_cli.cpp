@@ -1,4 +1,6 @@
 // The command-line tool, run as a user would.
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -89,7 +91,7 @@ TEST(Cli, ValidateAndSetOverride) {
 }
 
 TEST(Cli, RunWritesSummaryAndTrajectory) {
-  const fs::path dir = fs::temp_directory_path() / "ocelot_cli_run";
+  const fs::path dir = fs::temp_directory_path() / ("ocelot_cli_run_" + std::to_string(getpid()));
   fs::remove_all(dir);
   Result r = run("run " + example("double_integrator.yaml") + " --output " + dir.string() +
                  " --set horizon.intervals=20");
@@ -108,7 +110,8 @@ TEST(Cli, RunWritesSummaryAndTrajectory) {
 }
 
 TEST(Cli, SingleHorizonSolvesAnMpcConfigOnceAndWritesTheWholePlan) {
-  const fs::path dir = fs::temp_directory_path() / "ocelot_cli_single_horizon";
+  const fs::path dir =
+      fs::temp_directory_path() / ("ocelot_cli_single_horizon_" + std::to_string(getpid()));
   fs::remove_all(dir);
   Result r = run("run " + example("double_integrator_mpc.yaml") + " --output " + dir.string() +
                  " --single-horizon");
@@ -217,7 +220,8 @@ std::string tallyOf(const nlohmann::json& summary) {
 // SIGINT or SIGTERM during a long MPC run: exit 128 + the signal, status interrupted, both
 // files complete and agreeing, and the message counting the iterations written.
 void interruptAndCheck(int signal, const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ocelot_cli_interrupt_" + name);
+  const fs::path dir =
+      fs::temp_directory_path() / ("ocelot_cli_interrupt_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   const pid_t pid =
       spawnOcelot({"run", example("double_integrator_mpc.yaml"), "--output", dir.string(),
@@ -266,7 +270,7 @@ TEST(Cli, AfterAnySignalSummaryAndTrajectoryAgree) {
   if (const char* s = std::getenv("OCELOT_TEST_SEED")) seed = static_cast<unsigned>(std::stoul(s));
   std::cout << "seed " << seed << " (OCELOT_TEST_SEED)\n";
   std::mt19937 rng(seed);
-  const fs::path dir = fs::temp_directory_path() / "ocelot_cli_kill";
+  const fs::path dir = fs::temp_directory_path() / ("ocelot_cli_kill_" + std::to_string(getpid()));
   const int kIterations = 20;                                 // mpc.duration 1 s of dt 0.05 s
   const int signals[] = {SIGINT, SIGTERM, SIGKILL, SIGKILL};  // the last trial: SIGKILL
   int with_rows = 0, one_ahead = 0;
@@ -355,7 +359,8 @@ TEST(Cli, ARepeatedSingleValuedOptionIsRefused) {
 // A second run into a folder that a run is writing is refused, naming the folder and the pid
 // of the run that holds it, and leaves that run's files alone.
 TEST(Cli, ASecondRunIntoTheSameFolderIsRefused) {
-  const fs::path dir = fs::temp_directory_path() / "ocelot_cli_locked";
+  const fs::path dir =
+      fs::temp_directory_path() / ("ocelot_cli_locked_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "summary.json") << "{\"status\": \"running\"}\n";
@@ -379,7 +384,7 @@ TEST(Cli, ASecondRunIntoTheSameFolderIsRefused) {
 // A run removes the files ocelot wrote of an earlier run in its folder (the plots, the replay
 // page) and keeps the user's own.
 TEST(Cli, ARunRemovesTheFilesOfAnEarlierRun) {
-  const fs::path dir = fs::temp_directory_path() / "ocelot_cli_stale";
+  const fs::path dir = fs::temp_directory_path() / ("ocelot_cli_stale_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "plots");
   for (const char* f : {"replay.html", "link_poses.csv", "summary.json.tmp77", "notes.txt",

@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -39,7 +41,8 @@ void build(const std::string& text) {
 }
 
 std::string tempFile(const std::string& name, const std::string& content) {
-  const fs::path p = fs::temp_directory_path() / ("ocelot_test_" + name);
+  const fs::path p =
+      fs::temp_directory_path() / ("ocelot_test_" + std::to_string(getpid()) + "_" + name);
   std::ofstream(p) << content;
   return p.string();
 }
@@ -56,7 +59,8 @@ TEST(Config, MissingFile) {
 }
 
 TEST(Config, UnreadableFile) {
-  const fs::path dir = fs::temp_directory_path() / "ocelot_test_dir.yaml";
+  const fs::path dir =
+      fs::temp_directory_path() / ("ocelot_test_dir_" + std::to_string(getpid()) + ".yaml");
   fs::create_directories(dir);
   expectErrorContaining<ConfigError>([&] { loadConfig(dir.string()); }, {"is a directory"});
 }

@@ -1,5 +1,6 @@
 // Bad inputs: each error is a ModelError whose message names the file and the offending name.
 #include <gmock/gmock.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -29,7 +30,8 @@ std::string errorOf(F&& body) {
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/ocelot_robot_" + name;
+  const std::string path =
+      ::testing::TempDir() + "/ocelot_robot_" + std::to_string(getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }

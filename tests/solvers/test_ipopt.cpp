@@ -2,6 +2,7 @@
 // Hessian, interruption.
 #include <dlfcn.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -428,8 +429,9 @@ TEST_F(IpoptTest, CarriedRegularizationKeepsTheSolutionAndSparesIpoptsOwn) {
   // Returns the solve and the iterations Ipopt perturbed itself; `warm` solves
   // again from the first solve's primal-dual point.
   const auto run = [](const std::string& carry, bool warm, int& regularized) {
-    const std::string log =
-        ::testing::TempDir() + "/ocelot_carry_" + carry + (warm ? "_warm" : "") + ".log";
+    // One log per process: two suites may run side by side.
+    const std::string log = ::testing::TempDir() + "/ocelot_carry_" + carry +
+                            (warm ? "_warm_" : "_") + std::to_string(::getpid()) + ".log";
     auto solver =
         makeSolver("ipopt", "{carry_regularization: " + carry + ", options: {output_file: '" + log +
                                 "', file_print_level: 5, tol: 1e-10}}");

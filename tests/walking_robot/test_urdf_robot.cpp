@@ -1,4 +1,6 @@
 // urdf_robot: the standing configuration of lynx and iCub, and every bad input.
+#include <unistd.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
@@ -204,7 +206,9 @@ TEST(UrdfRobotErrors, MissingFileNamesKeyAndFile) {
 }
 
 TEST(UrdfRobotErrors, MalformedFileNamesKeyAndFile) {
-  const std::string path = (std::filesystem::temp_directory_path() / "ocelot_w1_bad.urdf").string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("ocelot_w1_bad_" + std::to_string(getpid()) + ".urdf"))
+                               .string();
   std::ofstream(path) << "<robot name='x'><link name='a'></robot";
   expectErrorContaining<ConfigError>(
       [&] { buildRobot(lynxWith("$DATA/robots/lynx/model.urdf", path)); },
