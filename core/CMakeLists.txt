@@ -17,6 +17,7 @@ add_library(ocelot_core SHARED
   src/visual.cpp
   src/visual_record.cpp
   src/file.cpp
+  src/run_files.cpp
 )
 add_library(ocelot::core ALIAS ocelot_core)
 set_target_properties(ocelot_core PROPERTIES OUTPUT_NAME ocelot EXPORT_NAME core)
@@ -24,7 +25,9 @@ target_include_directories(ocelot_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ocelot_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE ${CMAKE_DL_LIBS})
+find_package(nlohmann_json 3.10 REQUIRED)  # summary.json (src/run_files.cpp), header-only
+target_link_libraries(ocelot_core PUBLIC Eigen3::Eigen yaml-cpp
+  PRIVATE ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
 target_compile_definitions(ocelot_core PRIVATE
   OCELOT_BUILD_PLUGIN_DIR="${OCELOT_BUILD_PLUGIN_DIR}"
   OCELOT_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${OCELOT_PLUGIN_SUBDIR}")

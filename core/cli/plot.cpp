@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -30,13 +29,12 @@
 #include "ocelot/error.hpp"
 #include "ocelot/output.hpp"
 #include "ocelot/params.hpp"
+#include "ocelot/run_files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace ocelot::cli {
 
-using csv::parseNumber;
-using csv::splitFields;
 using csv::trim;
 
 namespace {
@@ -55,305 +53,32 @@ std::string plural(size_t n, const std::string& one, const std::string& many) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// trajectory.csv: a small reader of our own. The CLI is part of the core, which has no CSV
-// library, and needs none: ocelot writes a header row and rows of plain numbers
-// (docs/output-formats.md), without quoting.
+// trajectory.csv and summary.json, through the core's readers (ocelot/run_files.hpp).
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
+using Table = TrajectoryTable;
 
-  int column(const std::string& name) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    return -1;
-  }
-  std::vector<double> values(int col) const {
-    std::vector<double> v;
-    v.reserve(rows.size());
-    for (const auto& r : rows) v.push_back(r[col]);
-    return v;
-  }
-};
-
-// Reads the table; rows that are incomplete or not numeric are left out and described in one
-// warning. Throws when there is no header or no usable row.
-Table readTrajectory(const fs::path& path, const std::string& shown,
-                     std::vector<std::string>& warnings) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("plot: cannot read " + shown);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  const size_t eol = text.find('\n');
-  if (text.empty()) throw Error("plot: " + shown + " is empty (no header row)");
-  if (eol == std::string::npos)
-    throw Error("plot: " + shown + " is truncated inside its header row (no line end)");
+// The table; a last line cut while written is left out with a warning. Throws when the file
+// cannot be read, has a bad row, or has no complete row.
+Table readTrajectory(const std::string& shown, std::vector<std::string>& warnings) {
   Table t;
-  for (const auto& f : splitFields(text.substr(0, eol))) t.header.push_back(trim(f));
-  if (t.header[0] != "time")
-    throw Error("plot: " + shown + ": the first column is '" + t.header[0] +
-                "', expected 'time' (see docs/output-formats.md)");
-  const size_t ncol = t.header.size();
-
-  struct Bad {
-    size_t count = 0;
-    std::string first;  // line and detail of the first one
-  };
-  Bad short_rows, long_rows, non_numeric;
-  std::string incomplete_last;
-  bool last_short = false;  // the last non-empty line has fewer columns than the header
-  auto note = [](Bad& b, const std::string& where) {
-    if (b.count++ == 0) b.first = where;
-  };
-  size_t pos = eol + 1;
-  int line_no = 1;
-  while (pos < text.size()) {
-    ++line_no;
-    size_t end = text.find('\n', pos);
-    const bool has_eol = end != std::string::npos;
-    if (!has_eol) end = text.size();
-    const std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    if (trim(line).empty()) continue;
-    const auto fields = splitFields(line);
-    last_short = fields.size() < ncol;
-    const std::string where = "line " + std::to_string(line_no) + ": " +
-                              std::to_string(fields.size()) + " of " + std::to_string(ncol) +
-                              " columns";
-    // ocelot ends every row with a line end: a last line without one was cut while being
-    // written (its last number may be cut too), so it is left out even when it looks complete.
-    if (!has_eol) {
-      incomplete_last = where + ", no line end";
-      continue;
-    }
-    if (fields.size() < ncol) {
-      note(short_rows, where);
-      continue;
-    }
-    if (fields.size() > ncol) {
-      note(long_rows, where);
-      continue;
-    }
-    std::vector<double> row(ncol);
-    bool ok = true;
-    for (size_t c = 0; c < ncol && ok; ++c) {
-      if (!parseNumber(fields[c], row[c])) {
-        note(non_numeric, "line " + std::to_string(line_no) + ": '" + trim(fields[c]) +
-                              "' in column " + t.header[c]);
-        ok = false;
-      }
-    }
-    if (ok) t.rows.push_back(std::move(row));
+  try {
+    t = readTrajectoryFile(shown);
+  } catch (const Error& e) {
+    throw Error(std::string("plot: ") + e.what());
   }
-
-  std::vector<std::string> problems;
-  if (!incomplete_last.empty())
-    problems.push_back("its last line is incomplete (" + incomplete_last + ")");
-  auto describe = [&](const Bad& b, const std::string& what) {
-    if (b.count == 0) return;
-    problems.push_back(b.count == 1 ? "1 row " + what + " (" + b.first + ")"
-                                    : std::to_string(b.count) + " rows " + what +
-                                          " (the first at " + b.first + ")");
-  };
-  describe(short_rows, "with fewer columns than the header");
-  describe(long_rows, "with more columns than the header");
-  describe(non_numeric, "with a field that is not a number");
-  std::string why;
-  for (size_t i = 0; i < problems.size(); ++i) why += (i ? "; " : "") + problems[i];
-  if (t.rows.empty()) {
+  const std::string cut = t.partial_last_line.empty()
+                              ? std::string()
+                              : "its last line is incomplete (" + t.partial_last_line + ")";
+  if (t.numRows() == 0)
     throw Error("plot: " + shown + " has no complete data row" +
-                (why.empty() ? std::string(" (only the header: has the run written a knot yet?)")
-                             : ": " + why));
-  }
-  if (!why.empty()) {
-    const bool truncated = !incomplete_last.empty() || last_short;
-    warnings.push_back(shown + (truncated ? " is truncated: " : " has damaged rows: ") + why +
-                       "; plotting what is there, the " +
-                       plural(t.rows.size(), "complete row", "complete rows") +
-                       " (t = " + num(t.rows.front()[0]) + " .. " + num(t.rows.back()[0]) + " s)");
-  }
+                (cut.empty() ? std::string(" (only the header: has the run written a knot yet?)")
+                             : ": " + cut));
+  if (!cut.empty())
+    warnings.push_back(shown + " is truncated: " + cut + "; plotting what is there, the " +
+                       plural(t.numRows(), "complete row", "complete rows") +
+                       " (t = " + num(t.at(0, 0)) + " .. " + num(t.at(t.numRows() - 1, 0)) + " s)");
   return t;
 }
-
-// ---------------------------------------------------------------------------------------------
-// summary.json: a minimal JSON reader, enough for the file ocelot writes itself
-// (core/src/output.cpp: objects, arrays, numbers, strings, true/false/null). The core has no
-// JSON library and the plots need only a few fields, so none is added for this.
-
-struct Json {
-  enum class Kind { Null, Bool, Number, String, Array, Object };
-  Kind kind = Kind::Null;
-  bool boolean = false;
-  double number = kNaN;
-  std::string text;
-  std::vector<Json> items;
-  std::vector<std::pair<std::string, Json>> members;
-
-  const Json* find(const std::string& key) const {
-    for (const auto& [k, v] : members)
-      if (k == key) return &v;
-    return nullptr;
-  }
-  // NaN unless a number (summary.json writes non-finite numbers as null).
-  double numberOr(const std::string& key) const {
-    const Json* v = find(key);
-    return v && v->kind == Kind::Number ? v->number : kNaN;
-  }
-  std::string stringOr(const std::string& key) const {
-    const Json* v = find(key);
-    return v && v->kind == Kind::String ? v->text : std::string();
-  }
-};
-
-class JsonReader {
- public:
-  explicit JsonReader(const std::string& s) : s_(s) {}
-
-  Json document() {
-    Json v = value(0);
-    space();
-    if (i_ < s_.size()) fail("unexpected text after the top-level value");
-    return v;
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& what) const {
-    int line = 1, col = 1;
-    for (size_t k = 0; k < i_ && k < s_.size(); ++k) {
-      if (s_[k] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
-    throw Error("line " + std::to_string(line) + ", column " + std::to_string(col) + ": " + what);
-  }
-  void space() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool eat(char c) {
-    space();
-    if (i_ < s_.size() && s_[i_] == c) {
-      ++i_;
-      return true;
-    }
-    return false;
-  }
-  void expect(char c) {
-    if (!eat(c))
-      fail(i_ >= s_.size() ? "unexpected end of file (truncated?)"
-                           : std::string("expected '") + c + "'");
-  }
-  bool word(const char* w) {
-    const size_t n = std::char_traits<char>::length(w);
-    if (s_.compare(i_, n, w) != 0) return false;
-    i_ += n;
-    return true;
-  }
-
-  Json value(int depth) {
-    if (depth > 64) fail("nested too deeply");
-    space();
-    if (i_ >= s_.size()) fail("unexpected end of file (truncated?)");
-    Json v;
-    const char c = s_[i_];
-    if (c == '{') {
-      ++i_;
-      v.kind = Json::Kind::Object;
-      if (eat('}')) return v;
-      do {
-        space();
-        if (i_ >= s_.size() || s_[i_] != '"') fail("expected a key string");
-        std::string key = string();
-        expect(':');
-        v.members.emplace_back(std::move(key), value(depth + 1));
-      } while (eat(','));
-      expect('}');
-    } else if (c == '[') {
-      ++i_;
-      v.kind = Json::Kind::Array;
-      if (eat(']')) return v;
-      do v.items.push_back(value(depth + 1));
-      while (eat(','));
-      expect(']');
-    } else if (c == '"') {
-      v.kind = Json::Kind::String;
-      v.text = string();
-    } else if (word("true")) {
-      v.kind = Json::Kind::Bool;
-      v.boolean = true;
-    } else if (word("false")) {
-      v.kind = Json::Kind::Bool;
-    } else if (word("null")) {
-      v.kind = Json::Kind::Null;
-    } else {
-      const char* start = s_.c_str() + i_;
-      char* end = nullptr;
-      v.number = std::strtod(start, &end);
-      if (end == start) fail("expected a value");
-      v.kind = Json::Kind::Number;
-      i_ += static_cast<size_t>(end - start);
-    }
-    return v;
-  }
-
-  std::string string() {
-    ++i_;  // the opening quote
-    std::string out;
-    while (true) {
-      if (i_ >= s_.size()) fail("unterminated string (truncated?)");
-      const char c = s_[i_++];
-      if (c == '"') return out;
-      if (c != '\\') {
-        out += c;
-        continue;
-      }
-      if (i_ >= s_.size()) fail("unterminated string (truncated?)");
-      const char e = s_[i_++];
-      switch (e) {
-        case 'n':
-          out += '\n';
-          break;
-        case 't':
-          out += '\t';
-          break;
-        case 'r':
-          out += '\r';
-          break;
-        case 'b':
-          out += '\b';
-          break;
-        case 'f':
-          out += '\f';
-          break;
-        case 'u': {
-          if (i_ + 4 > s_.size()) fail("truncated \\u escape");
-          const unsigned long cp = std::strtoul(s_.substr(i_, 4).c_str(), nullptr, 16);
-          i_ += 4;
-          // UTF-8 of a code point of the basic plane (surrogate pairs are not needed here).
-          if (cp < 0x80) {
-            out += static_cast<char>(cp);
-          } else if (cp < 0x800) {
-            out += static_cast<char>(0xC0 | (cp >> 6));
-            out += static_cast<char>(0x80 | (cp & 0x3F));
-          } else {
-            out += static_cast<char>(0xE0 | (cp >> 12));
-            out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-            out += static_cast<char>(0x80 | (cp & 0x3F));
-          }
-          break;
-        }
-        default:  // \" \\ \/
-          out += e;
-      }
-    }
-  }
-
-  const std::string& s_;
-  size_t i_ = 0;
-};
 
 struct MpcIteration {
   double t, solve_time_s, solver_iterations;
@@ -371,41 +96,34 @@ struct Summary {
   std::vector<Step> steps;
 };
 
-Summary readSummary(const fs::path& path, const std::string& shown,
-                    std::vector<std::string>& warnings) {
+Summary readSummary(const fs::path& path, std::vector<std::string>& warnings) {
   Summary s;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  const std::string shown = path.string();
+  if (!fs::exists(path)) {
     s.missing_mpc = "there is no " + shown;
     return s;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  Json doc;
+  RunSummary file;
   try {
-    doc = JsonReader(text).document();
-    if (doc.kind != Json::Kind::Object) throw Error("the top-level value is not an object");
+    file = readSummaryFile(shown);
   } catch (const Error& e) {
-    warnings.push_back(shown + " is not valid JSON (" + e.what() + "); it is not used");
+    warnings.push_back(std::string(e.what()) + "; it is not used");
     s.missing_mpc = shown + " could not be read";
     return s;
   }
-  const Json* iters = doc.find("mpc_iterations");
-  if (!iters || iters->kind != Json::Kind::Array) {
+  if (!file.has_mpc_iterations) {
     s.missing_mpc = shown + " has no mpc_iterations (not a receding-horizon run)";
-  } else if (iters->items.empty()) {
+  } else if (file.mpc_iterations.empty()) {
     s.missing_mpc = shown + " has an empty mpc_iterations list (no iteration finished yet)";
   } else {
-    for (const Json& it : iters->items) {
-      const std::string status = it.stringOr("status");
-      s.mpc.push_back({it.numberOr("t"), it.numberOr("solve_time_s"),
-                       it.numberOr("solver_iterations"),
-                       status == "success" || status == "acceptable"});
-    }
+    for (const SummaryIteration& it : file.mpc_iterations)
+      s.mpc.push_back({it.t, it.solve_time_s, static_cast<double>(it.solver_iterations),
+                       it.status == "success" || it.status == "acceptable"});
   }
-  if (const Json* steps = doc.find("steps"); steps && steps->kind == Json::Kind::Array) {
-    for (const Json& st : steps->items) {
+  // The walking_steps hook's key (docs/output-formats.md), when a hook wrote it.
+  if (const JsonValue* steps = file.document.find("steps");
+      steps && steps->kind == JsonValue::Kind::Array) {
+    for (const JsonValue& st : steps->items) {
       const std::string foot = st.stringOr("foot");
       if (foot == "left" || foot == "right")
         s.steps.push_back({foot, st.numberOr("liftoff_time"), st.numberOr("touchdown_time")});
@@ -584,7 +302,7 @@ Figure contactPointFigure(const Table& t, const std::vector<double>& time, int p
   f.name = "contact_point";
   f.title = "Normal force and height of right-foot contact point " + std::to_string(point);
   f.description = "normal force and height of right-foot contact point " + std::to_string(point);
-  const auto fz = t.values(fz_col), pz = t.values(pz_col);
+  const auto fz = t.columnValues(fz_col), pz = t.columnValues(pz_col);
   f.data.push_back(
       {"contact_point.dat", columnsText("time [s], right_" + std::to_string(point) +
                                             "_fz [N], right_" + std::to_string(point) + "_pz [m]",
@@ -613,7 +331,7 @@ std::optional<Figure> xyzFigure(const Table& t, const std::vector<double>& time,
       absent.push_back(prefix + axis);
       continue;
     }
-    cols.push_back(t.values(c));
+    cols.push_back(t.columnValues(c));
     header += ", " + prefix + axis + " [" + unit + "]";
     f.panels.push_back(linePanel(ylabel + " " + axis + " [" + unit + "]", name + ".dat",
                                  static_cast<int>(cols.size()), cols.back(), colors[k]));
@@ -660,7 +378,7 @@ std::optional<Figure> contactPhasesFigure(const Table& t, const std::vector<doub
     std::vector<double> total(n, 0.0);
     for (size_t r = 0; r < n; ++r) {
       for (const auto& pc : foot.fz) {
-        const double v = t.rows[r][pc.second];
+        const double v = t.at(r, pc.second);
         if (std::isfinite(v)) total[r] += v;
       }
       all[r] += total[r];
@@ -990,13 +708,12 @@ int cmdPlot(const std::vector<std::string>& args) {
       for (const auto& w : warnings) std::cerr << "ocelot: warning: " << w << "\n";
       warnings.clear();
     };
-    const Table t = readTrajectory(traj_path, traj_shown, warnings);
+    const Table t = readTrajectory(traj_shown, warnings);
     flushWarnings();
-    const Summary summary =
-        readSummary(dir / "summary.json", (dir / "summary.json").string(), warnings);
+    const Summary summary = readSummary(dir / "summary.json", warnings);
     flushWarnings();
 
-    const std::vector<double> time = t.values(0);
+    const std::vector<double> time = t.columnValues(0);
     Range tr;
     tr.add(time);
     const auto xrange = tr.padded(0.0);
@@ -1064,8 +781,9 @@ int cmdPlot(const std::vector<std::string>& args) {
     fs::create_directories(out_dir, ec);
     if (ec) throw Error("plot: cannot create " + out_dir.string() + ": " + ec.message());
     for (const auto& [name, files] : plotFigureFiles()) {  // stale files of skipped figures
+      const std::string& figure = name;  // a lambda cannot capture a structured binding (clang)
       if (std::any_of(figures.begin(), figures.end(),
-                      [&](const Figure& f) { return f.name == name; }))
+                      [&](const Figure& f) { return f.name == figure; }))
         continue;
       for (const char* ext : {".png", ".svg", ".gp"}) fs::remove(out_dir / (name + ext), ec);
       for (const auto& d : files) fs::remove(out_dir / d, ec);

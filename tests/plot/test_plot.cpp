@@ -281,20 +281,17 @@ TEST_F(Plot, TruncatedLastLineIsLeftOutWithAWarning) {
   for (const auto& f : kFigures) expectFigure(f);
 }
 
-TEST_F(Plot, RowsWithFewerColumnsAreLeftOutWithAWarning) {
-  REQUIRE_GNUPLOT();
+// An ended row is complete as written: one of the wrong width is damage, not a cut.
+TEST_F(Plot, ARowWithFewerColumnsIsAnErrorNamingTheLine) {
   writeRun();
   std::string text = walkingTrajectory({});
   text += "4.1,1,2,3\n";  // a last row with too few columns, ended
   write("trajectory.csv", text);
   const Result r = plot();
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(contains(r.out,
-                       "is truncated: 1 row with fewer columns than the header (line 43: "
-                       "4 of "))
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(contains(r.out, "plot: " + (dir_ / "trajectory.csv").string() +
+                                  ":43: ragged row: 4 fields, the header has "))
       << r.out;
-  EXPECT_TRUE(contains(r.out, "the 41 complete rows (t = 0 .. 4 s)")) << r.out;
-  for (const auto& f : kFigures) expectFigure(f);
 }
 
 TEST_F(Plot, WithoutContactColumnsTheContactFiguresAreSkipped) {
@@ -341,7 +338,7 @@ TEST_F(Plot, WithoutMpcIterationsTheMpcFigureIsSkipped) {
   r = plot();
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(contains(r.out, "warning: " + (dir_ / "summary.json").string() +
-                                  " is not valid JSON (line 4, column 12: unexpected end of file"))
+                                  ": not valid JSON (line 4, column 12: "))
       << r.out;
   expectNoFigure("mpc_timing");
 }
@@ -360,7 +357,7 @@ TEST_F(Plot, TrajectoryWithoutRowsOrPlottableColumnsIsAnError) {
   write("trajectory.csv", "t,x\n0,1\n");
   r = plot();
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_TRUE(contains(r.out, "the first column is 't', expected 'time'")) << r.out;
+  EXPECT_TRUE(contains(r.out, ":1: the header's first column is 't', expected 'time'")) << r.out;
 
   write("trajectory.csv", "time,position,velocity\n0,0,0\n0.1,0.1,1\n");  // not a walking run
   r = plot();

@@ -88,7 +88,8 @@ TEST(TrajectoryCsv, RoundTrip) {
 TEST(TrajectoryCsv, ErrorsNameFileAndLine) {
   const fs::path dir = scratch("errors");
   const std::string missing = (dir / "nonexistent.csv").string();
-  EXPECT_NE(readError(missing).find(missing + ": cannot open"), std::string::npos)
+  EXPECT_NE(readError(missing).find("trajectory file '" + missing + "': does not exist"),
+            std::string::npos)
       << readError(missing);
 
   const fs::path ragged = dir / "ragged.csv";
@@ -226,7 +227,7 @@ TEST(WalkingMetricsTool, BadInputExitsTwo) {
   EXPECT_NE(no_mass.err.find("--mass KG is required"), std::string::npos) << no_mass.err;
   Result missing = run((dir / "nothing").string() + " --mass 30");
   EXPECT_EQ(missing.code, 2);
-  EXPECT_NE(missing.err.find("cannot open"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("does not exist"), std::string::npos) << missing.err;
   EXPECT_EQ(run(dir.string() + " --mass abc").code, 2);
   EXPECT_EQ(run(dir.string() + " --mass -1").code, 2);
   EXPECT_EQ(run(dir.string() + " --mass 30 --frobnicate 1").code, 2);

@@ -1,19 +1,15 @@
 #include "ocelot/walking/metrics.hpp"
 
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <limits>
-#include <map>
-#include <sstream>
 
-#include "ocelot/csv_fields.hpp"
 #include "ocelot/error.hpp"
 #include "ocelot/output.hpp"
+#include "ocelot/run_files.hpp"
 
 namespace ocelot::walking {
 
-// ---- KnotTable and the CSV reader ---------------------------------------------------
+// ---- KnotTable and the trajectory.csv reader ------------------------------------------
 
 int KnotTable::find(const std::string& name) const {
   for (size_t i = 0; i < names.size(); ++i)
@@ -35,62 +31,17 @@ void KnotTable::addRow(double t, std::vector<double> values) {
   rows.push_back(std::move(values));
 }
 
-using csv::splitFields;
-using csv::trim;
-
 KnotTable readTrajectoryCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the trajectory file (no such file or unreadable)");
+  const TrajectoryTable file = readTrajectoryFile(path);  // a partial last line is left out
   KnotTable table;
   table.source = path;
-  std::string line;
-  int line_no = 0;
-  bool have_header = false;
-  size_t num_fields = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
-    if (trim(line).empty()) continue;  // blank lines carry nothing
-    std::vector<std::string> fields = splitFields(line);
-    if (!have_header) {
-      if (fields[0] != "time")
-        throw Error(where + "the header's first column is '" + fields[0] + "', expected 'time'");
-      std::map<std::string, size_t> seen;
-      for (size_t i = 1; i < fields.size(); ++i) {
-        if (fields[i].empty())
-          throw Error(where + "header column " + std::to_string(i + 1) + " has no name");
-        if (seen.count(fields[i]))
-          throw Error(where + "column '" + fields[i] + "' appears twice (columns " +
-                      std::to_string(seen[fields[i]] + 1) + " and " + std::to_string(i + 1) + ")");
-        seen[fields[i]] = i;
-      }
-      table.names.assign(fields.begin() + 1, fields.end());
-      num_fields = fields.size();
-      have_header = true;
-      continue;
-    }
-    if (fields.size() != num_fields)
-      throw Error(where + "ragged row: " + std::to_string(fields.size()) +
-                  " fields, the header has " + std::to_string(num_fields));
-    std::vector<double> values(num_fields);
-    for (size_t i = 0; i < num_fields; ++i) {
-      const std::string& f = fields[i];
-      const std::string column = i == 0 ? "time" : table.names[i - 1];
-      char* end = nullptr;
-      const double v = f.empty() ? 0.0 : std::strtod(f.c_str(), &end);
-      if (f.empty() || end != f.c_str() + f.size())
-        throw Error(where + "column '" + column + "' (field " + std::to_string(i + 1) + "): '" + f +
-                    "' is not a number");
-      if (!std::isfinite(v))
-        throw Error(where + "column '" + column + "' (field " + std::to_string(i + 1) + "): '" + f +
-                    "' is not a finite number");
-      values[i] = v;
-    }
-    table.time.push_back(values[0]);
-    table.rows.emplace_back(values.begin() + 1, values.end());
+  table.names.assign(file.header.begin() + 1, file.header.end());
+  const std::size_t n = file.numColumns();
+  for (std::size_t k = 0; k < file.numRows(); ++k) {
+    table.time.push_back(file.at(k, 0));
+    const auto row = file.values.begin() + static_cast<std::ptrdiff_t>(k * n);
+    table.rows.emplace_back(row + 1, row + static_cast<std::ptrdiff_t>(n));
   }
-  if (in.bad()) throw Error(path + ": read error");
-  if (!have_header) throw Error(path + ":1: empty file (no header row)");
   return table;
 }
 

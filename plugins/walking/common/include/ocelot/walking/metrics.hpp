@@ -44,11 +44,12 @@ struct KnotTable {
   void addRow(double t, std::vector<double> values);
 };
 
-// Reads trajectory.csv: a header row whose first column is "time", then one row
-// of numbers per knot. Throws ocelot::Error "file:line: what" for a missing or
-// unreadable file, an empty file, a header without "time" first or with a
-// duplicate name, rows with more or fewer fields than the header (ragged rows)
-// and fields that are not numbers (naming the column).
+// Reads trajectory.csv with the core's reader (ocelot/run_files.hpp): a header row
+// whose first column is "time", then one row of finite numbers per knot; a last line
+// without a line end (cut while written) is left out. Throws ocelot::Error
+// "file:line: what" for a missing or unreadable file, an empty file, a header
+// without "time" first or with a duplicate name, rows with more or fewer fields than
+// the header (ragged rows) and fields that are not numbers (naming the column).
 KnotTable readTrajectoryCsv(const std::string& path);
 
 // Positions and forces of the points of one foot at one knot (world, m and N).
