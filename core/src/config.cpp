@@ -1,7 +1,13 @@
 #include "ocelot/config.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -28,6 +34,192 @@ std::string loc(const Config& c, const YAML::Node& n) {
   throw ConfigError(loc(c, n) + ": " + msg);
 }
 
+std::string markText(const std::string& name, const YAML::Mark& m) {
+  return name + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+// Reads the event stream of a YAML text and refuses what YAML::Load accepts
+// silently: a second document, a duplicate key (in any map of the tree, flow
+// maps included; YAML::Node would keep the first), a key that is not a scalar,
+// a recursive alias (a node tree with a cycle) and aliases that expand past
+// kMaxYamlNodes. Keeps its own stack, so the depth costs no recursion.
+class StructureCheck : public YAML::EventHandler {
+ public:
+  explicit StructureCheck(std::string name) : name_(std::move(name)) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1)
+      fail(mark, "a second YAML document ('---'); a config file holds one document");
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    nodeStart(mark, nullptr);
+    leaf(mark, anchor, 1);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string& value) override {
+    nodeStart(mark, &value);
+    leaf(mark, anchor, 1);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    nodeStart(mark, nullptr);
+    const auto it = sizes_.find(anchor);
+    if (it == sizes_.end())
+      fail(mark, "alias *" + names_[anchor] + " refers to a node that contains it");
+    leaf(mark, 0, it->second);
+  }
+  void OnAnchor(const YAML::Mark&, const std::string& name) override { anchor_name_ = name; }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    open(mark, anchor, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Frame {
+    bool map = false;
+    YAML::anchor_t anchor = 0;
+    long long nodes = 1;  // this node and its content, aliases expanded
+    bool next_is_key = true;
+    std::map<std::string, YAML::Mark> keys;
+  };
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& message) const {
+    throw ConfigError(markText(name_, mark) + ": " + message);
+  }
+  // Every node: as a key of the enclosing map it must be a new scalar.
+  void nodeStart(const YAML::Mark& mark, const std::string* scalar) {
+    if (stack_.empty() || !stack_.back().map) return;
+    Frame& f = stack_.back();
+    const bool is_key = f.next_is_key;
+    f.next_is_key = !f.next_is_key;
+    if (!is_key) return;
+    if (!scalar) fail(mark, "a map key must be a name, not a list, a map, an alias or null");
+    const auto [it, fresh] = f.keys.emplace(*scalar, mark);
+    if (!fresh)
+      fail(mark, "duplicate key '" + *scalar + "' (first at " + markText(name_, it->second) +
+                     "); give each key once");
+  }
+  void count(const YAML::Mark& mark, long long nodes) {
+    total_ += nodes;
+    if (total_ > kMaxYamlNodes)
+      fail(mark, "the document has more than " + std::to_string(kMaxYamlNodes) +
+                     " nodes (aliases expanded)");
+  }
+  void named(YAML::anchor_t anchor) {
+    if (anchor == 0) return;
+    names_[anchor] = anchor_name_;
+  }
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, long long nodes) {
+    count(mark, nodes);
+    named(anchor);
+    if (anchor != 0) sizes_[anchor] = nodes;
+    if (!stack_.empty()) stack_.back().nodes += nodes;
+  }
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor, bool map) {
+    nodeStart(mark, nullptr);
+    count(mark, 1);
+    named(anchor);
+    Frame f;
+    f.map = map;
+    f.anchor = anchor;
+    stack_.push_back(std::move(f));
+  }
+  void close() {
+    const Frame f = std::move(stack_.back());
+    stack_.pop_back();
+    if (f.anchor != 0) sizes_[f.anchor] = f.nodes;
+    if (!stack_.empty()) stack_.back().nodes += f.nodes;
+  }
+
+  std::string name_;
+  int documents_ = 0;
+  long long total_ = 0;
+  std::vector<Frame> stack_;
+  std::map<YAML::anchor_t, long long> sizes_;  // complete anchored nodes
+  std::map<YAML::anchor_t, std::string> names_;
+  std::string anchor_name_;
+};
+
+// Parses `text` (named `name` in messages) into one node after StructureCheck.
+YAML::Node loadChecked(const std::string& text, const std::string& name) {
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    StructureCheck check(name);
+    while (parser.HandleNextDocument(check)) {
+    }
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(markText(name, e.mark) + ": not valid YAML: " + e.msg);
+  }
+}
+
+// ---- Checked readers of the core's own keys. `key` is the dotted path shown in
+// messages (e.g. "horizon.intervals"); every error names file:line:column.
+
+std::string formatLimit(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+double readFinite(const Config& c, const YAML::Node& n, const std::string& key, double min,
+                  double max, bool min_exclusive = false) {
+  double v = 0;
+  if (!readNumber(n, v)) fail(c, n, key + ": expected a number, got " + describeNode(n));
+  if (!std::isfinite(v)) fail(c, n, key + ": " + n.Scalar() + " is not a finite number");
+  if (min_exclusive ? !(v > min) : !(v >= min))
+    fail(c, n,
+         key + ": " + n.Scalar() + " is out of range: must be " + (min_exclusive ? "> " : ">= ") +
+             formatLimit(min));
+  if (v > max)
+    fail(c, n, key + ": " + n.Scalar() + " is out of range: must be <= " + formatLimit(max));
+  return v;
+}
+
+int readInt(const Config& c, const YAML::Node& n, const std::string& key, int min, int max) {
+  int v = 0;
+  if (!readInteger(n, v))
+    fail(c, n,
+         key + ": expected an integer from " + std::to_string(min) + " to " + std::to_string(max) +
+             ", got " + describeNode(n));
+  if (v < min || v > max)
+    fail(c, n,
+         key + ": " + n.Scalar() + " is out of range: must be from " + std::to_string(min) +
+             " to " + std::to_string(max));
+  return v;
+}
+
+std::string readText(const Config& c, const YAML::Node& n, const std::string& key) {
+  if (!n.IsScalar() || n.Scalar().empty())
+    fail(c, n, key + ": expected a string, got " + (n.IsScalar() ? "''" : describeNode(n)));
+  return n.Scalar();
+}
+
+// A name that ends up in output files (isOutputName).
+std::string readName(const Config& c, const YAML::Node& n, const std::string& key) {
+  const std::string name = readText(c, n, key);
+  const std::string bad = outputNameProblem(name);
+  if (!bad.empty())
+    fail(c, n,
+         key + ": " + describeNode(n) + " is not a usable name: " + bad +
+             " (names appear in the output files: ASCII letters, digits, '_', '-' and '.', "
+             "starting with a letter or '_')");
+  return name;
+}
+
+bool readFlag(const Config& c, const YAML::Node& n, const std::string& key) {
+  bool b = false;
+  if (!readBool(n, b)) fail(c, n, key + " must be true or false, got " + describeNode(n));
+  return b;
+}
+
 void checkKeys(const Config& c, const YAML::Node& node, const std::vector<std::string>& valid,
                const std::string& section) {
   if (!node.IsMap()) fail(c, node, section + " must be a map");
@@ -41,18 +233,23 @@ void checkKeys(const Config& c, const YAML::Node& node, const std::vector<std::s
   }
 }
 
-std::vector<double> readDoubles(const Config& c, const YAML::Node& n, const std::string& what) {
+// A number or a list of numbers: never NaN; +-.inf only where `infinite_allowed` (bounds).
+std::vector<double> readDoubles(const Config& c, const YAML::Node& n, const std::string& what,
+                                bool infinite_allowed = false) {
   std::vector<double> out;
-  try {
-    if (n.IsScalar()) {
-      out.push_back(n.as<double>());
-    } else if (n.IsSequence()) {
-      for (const auto& e : n) out.push_back(e.as<double>());
-    } else {
-      fail(c, n, what + ": expected a number or a list of numbers");
-    }
-  } catch (const YAML::Exception&) {
-    fail(c, n, what + ": expected a number or a list of numbers");
+  auto one = [&](const YAML::Node& e) {
+    double v = 0;
+    if (!readNumber(e, v))
+      fail(c, e, what + ": expected a number or a list of numbers, got " + describeNode(e));
+    if (std::isnan(v)) fail(c, e, what + ": NaN is not allowed");
+    if (std::isinf(v) && !infinite_allowed)
+      fail(c, e, what + ": " + e.Scalar() + " is not allowed: expected a finite number");
+    out.push_back(v);
+  };
+  if (n.IsSequence()) {
+    for (const auto& e : n) one(e);
+  } else {
+    one(n);
   }
   return out;
 }
@@ -73,13 +270,13 @@ PluginEntry resolveEntry(const Config& c, const YAML::Node& node, PluginKind kin
   if (!node["plugin"]) fail(c, node, slot + ": missing key 'plugin'");
   PluginEntry e;
   e.node = node;
-  e.plugin = node["plugin"].as<std::string>();
+  e.plugin = readText(c, node["plugin"], slot + ".plugin");
   try {
     e.cls = &registry.get(kind, e.plugin, loc(c, node["plugin"]) + ": " + slot);
   } catch (const PluginError& err) {
     throw ConfigError(err.what());
   }
-  e.instance = node["name"] ? node["name"].as<std::string>()
+  e.instance = node["name"] ? readName(c, node["name"], slot + ".name")
                             : (default_name.empty() ? e.plugin : default_name);
   if (names.count(e.instance))
     fail(c, node,
@@ -118,6 +315,65 @@ auto construct(const Config& c, const PluginEntry& e, F&& f) -> decltype(f()) {
   }
 }
 
+// A variable's bounds: never NaN, lower <= upper, lower < +inf and upper > -inf;
+// an initial guess finite, and within the bounds when the config gave it.
+// `bounds` and `guess` are the config entries that set them (null: the plugin's own).
+void checkBounds(const Config& c, const VariableSpec& v, const YAML::Node& bounds,
+                 const YAML::Node& guess) {
+  auto complain = [&](const YAML::Node& n, const std::string& message) {
+    if (n) fail(c, n, "variable '" + v.name + "': " + message);
+    throw ConfigError("variable '" + v.name + "' of plugin '" + v.owner + "': " + message);
+  };
+  const std::vector<std::string> names = columnNames(v);
+  for (int i = 0; i < v.size; ++i) {
+    const double lo = v.lower.empty() ? -kInf : v.lower[i];
+    const double hi = v.upper.empty() ? kInf : v.upper[i];
+    const std::string range = "[" + formatLimit(lo) + ", " + formatLimit(hi) + "]";
+    if (std::isnan(lo) || std::isnan(hi)) complain(bounds, names[i] + ": a bound is NaN");
+    if (lo > hi) complain(bounds, names[i] + ": the lower bound exceeds the upper one " + range);
+    if (lo == kInf || hi == -kInf)
+      complain(bounds, names[i] + ": the bounds " + range + " leave no value");
+    if (v.initial_guess.empty()) continue;
+    const double g = v.initial_guess[i];
+    if (!std::isfinite(g))
+      complain(guess, names[i] + ": the initial guess " + formatLimit(g) + " is not finite");
+    if (guess && (g < lo || g > hi))
+      complain(guess, names[i] + ": the initial guess " + formatLimit(g) +
+                          " is outside the bounds " + range);
+  }
+}
+
+// The initial guess of every knot must be finite; a value outside its variable's
+// bounds (a plugin's guess under bounds the config narrowed, say) is clipped into
+// them, with one warning per variable on stderr.
+void clipGuess(const VariableLayout& layout, std::vector<std::vector<double>>& guess) {
+  for (const auto& v : layout.variables()) {
+    const std::vector<std::string> names = columnNames(v.spec);
+    int clipped = 0;
+    std::string first;
+    for (size_t k = 0; k < guess.size(); ++k)
+      for (int i = 0; i < v.spec.size; ++i) {
+        double& z = guess[k][v.offset + i];
+        if (!std::isfinite(z))
+          throw ConfigError("the initial guess of '" + names[i] + "' (variable '" + v.spec.name +
+                            "' of plugin '" + v.spec.owner + "') at knot " + std::to_string(k) +
+                            " is " + formatLimit(z) + ": a plugin computed a non-finite guess");
+        const double lo = v.spec.lower.empty() ? -kInf : v.spec.lower[i];
+        const double hi = v.spec.upper.empty() ? kInf : v.spec.upper[i];
+        if (z >= lo && z <= hi) continue;
+        if (clipped++ == 0)
+          first = names[i] + " = " + formatLimit(z) + " at knot " + std::to_string(k) +
+                  ", bounds [" + formatLimit(lo) + ", " + formatLimit(hi) + "]";
+        z = std::clamp(z, lo, hi);
+      }
+    if (clipped > 0)
+      std::cerr << "ocelot: warning: the initial guess of variable '" << v.spec.name
+                << "' is outside its bounds at " << clipped << " knot value"
+                << (clipped > 1 ? "s" : "") << " (first: " << first
+                << "); clipped into the bounds\n";
+  }
+}
+
 YAML::Node seq(const Config& c, const YAML::Node& root, const std::string& key) {
   YAML::Node n = root[key];
   if (!n) return YAML::Node(YAML::NodeType::Sequence);
@@ -141,12 +397,7 @@ Config parseConfig(const std::string& text, const std::string& name, const std::
   Config c;
   c.file = name;
   c.dir = dir;
-  try {
-    c.root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
-  }
+  c.root = loadChecked(text, name);
   if (!c.root || !c.root.IsMap())
     throw ConfigError(name + ": not a YAML mapping of config sections");
   // config_dir: where relative paths resolve instead of the file's directory (the DIR/config.yaml
@@ -161,50 +412,92 @@ Config parseConfig(const std::string& text, const std::string& name, const std::
   return c;
 }
 
+namespace {
+
+// A copy of `n` without positions (the tags kept: a quoted value stays a string), so that
+// an error about a --set value names the file and key but no line of it.
+YAML::Node withoutMarks(const YAML::Node& n) {
+  YAML::Node out;
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar:
+      out = n.Scalar();
+      break;
+    case YAML::NodeType::Sequence:
+      out = YAML::Node(YAML::NodeType::Sequence);
+      for (const auto& e : n) out.push_back(withoutMarks(e));
+      break;
+    case YAML::NodeType::Map:
+      out = YAML::Node(YAML::NodeType::Map);
+      for (auto it = n.begin(); it != n.end(); ++it)
+        out[it->first.Scalar()] = withoutMarks(it->second);
+      break;
+    default:
+      out = YAML::Node(YAML::NodeType::Null);
+  }
+  if (n.IsScalar() && n.Tag() != "?") out.SetTag(n.Tag());
+  return out;
+}
+
+// A list index of --set: decimal digits only.
+size_t overrideIndex(const std::string& assignment, const std::string& prefix,
+                     const std::string& part, size_t size) {
+  const bool digits =
+      !part.empty() && part.size() <= 9 &&
+      std::all_of(part.begin(), part.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  if (!digits)
+    throw ConfigError("--set '" + assignment + "': '" + prefix + "' is a list, so '" + part +
+                      "' must be an index from 0 to " + std::to_string(size) + " - 1");
+  const size_t index = std::stoul(part);
+  if (index >= size)
+    throw ConfigError("--set '" + assignment + "': index " + part + " out of range: '" + prefix +
+                      "' has " + std::to_string(size) + " entries");
+  return index;
+}
+
+}  // namespace
+
 void applyOverride(Config& config, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ConfigError("--set '" + assignment + "': expected KEY.PATH=VALUE");
   const std::string path = assignment.substr(0, eq);
-  const std::string value = assignment.substr(eq + 1);
-  YAML::Node parsed;
-  try {
-    parsed = YAML::Load(value);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("--set '" + assignment + "': value is not valid YAML: " + e.what());
-  }
   std::vector<std::string> parts;
-  std::stringstream ss(path);
-  std::string item;
-  while (std::getline(ss, item, '.')) parts.push_back(item);
+  for (size_t start = 0;;) {
+    const size_t dot = path.find('.', start);
+    parts.push_back(path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const auto& part : parts)
+    if (part.empty())
+      throw ConfigError("--set '" + assignment + "': the path '" + path +
+                        "' has an empty key (expected keys separated by single dots)");
+  const YAML::Node parsed =
+      withoutMarks(loadChecked(assignment.substr(eq + 1), "--set '" + assignment + "'"));
   // Walk with explicit node copies: yaml-cpp nodes are handles into the tree.
   std::vector<YAML::Node> chain{config.root};
-  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+  std::string prefix;
+  for (size_t i = 0; i < parts.size(); ++i) {
     YAML::Node cur = chain.back();
     const std::string& k = parts[i];
+    const bool last = i + 1 == parts.size();
     if (cur.IsSequence()) {
-      size_t idx = 0;
-      try {
-        idx = std::stoul(k);
-      } catch (...) {
-        throw ConfigError("--set '" + path + "': '" + k + "' must be a list index");
-      }
-      if (idx >= cur.size())
-        throw ConfigError("--set '" + path + "': index " + k + " out of range");
-      chain.push_back(cur[idx]);
+      const size_t index = overrideIndex(assignment, prefix, k, cur.size());
+      if (last)
+        cur[index] = parsed;
+      else
+        chain.push_back(cur[index]);
+    } else if (cur.IsMap() || cur.IsNull()) {
+      if (last)
+        cur[k] = parsed;
+      else if (!cur[k])
+        cur[k] = YAML::Node(YAML::NodeType::Map);
+      if (!last) chain.push_back(cur[k]);
     } else {
-      if (!cur[k]) cur[k] = YAML::Node(YAML::NodeType::Map);
-      chain.push_back(cur[k]);
+      throw ConfigError("--set '" + assignment + "': '" + prefix + "' is the value " +
+                        describeNode(cur) + ", not a section with keys");
     }
-  }
-  YAML::Node parent = chain.back();
-  const std::string& last = parts.back();
-  if (parent.IsSequence()) {
-    size_t idx = std::stoul(last);
-    if (idx >= parent.size()) throw ConfigError("--set '" + path + "': index out of range");
-    parent[idx] = parsed;
-  } else {
-    parent[last] = parsed;
+    prefix += (prefix.empty() ? "" : ".") + k;
   }
 }
 
@@ -213,9 +506,15 @@ std::vector<std::string> configPluginDirs(const Config& config) {
   const YAML::Node n = config.root["plugin_path"];
   if (!n) return dirs;
   auto add = [&](const YAML::Node& e) {
-    fs::path p(e.as<std::string>());
+    fs::path p(readText(config, e, "plugin_path"));
     if (p.is_relative()) p = fs::path(config.dir) / p;
-    dirs.push_back(p.lexically_normal().string());
+    const std::string dir = p.lexically_normal().string();
+    std::error_code ec;
+    if (!fs::is_directory(p, ec))
+      fail(config, e,
+           "plugin_path: '" + dir + "' is not a directory" +
+               (fs::exists(p, ec) ? "" : " (it does not exist)"));
+    dirs.push_back(dir);
   };
   if (n.IsScalar())
     add(n);
@@ -301,15 +600,17 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
     }
   }
 
-  // Variables declared in the config itself, then by the plugins.
+  // Variables declared in the config itself, then by the plugins. The nodes that
+  // gave bounds and guesses, for the checks once all are known.
+  std::map<std::string, YAML::Node> bounds_given, guess_given;
   for (const auto& n : seq(c, root, "variables")) {
     checkKeys(c, n, {"name", "kind", "size", "lower", "upper", "initial_guess", "columns", "doc"},
               "a variable");
     if (!n["name"]) fail(c, n, "a variable needs a 'name'");
     VariableSpec v;
-    v.name = n["name"].as<std::string>();
+    v.name = readName(c, n["name"], "variables.name");
     v.owner = "config";
-    const std::string kind = n["kind"] ? n["kind"].as<std::string>() : "";
+    const std::string kind = n["kind"] && n["kind"].IsScalar() ? n["kind"].Scalar() : "";
     if (kind == "state")
       v.kind = VariableKind::State;
     else if (kind == "control")
@@ -319,12 +620,20 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
     else
       fail(c, n["kind"] ? n["kind"] : n,
            "variable '" + v.name + "': 'kind' must be state, control or parameter");
-    v.size = n["size"] ? n["size"].as<int>() : 1;
-    if (n["lower"]) v.lower = readDoubles(c, n["lower"], "lower");
-    if (n["upper"]) v.upper = readDoubles(c, n["upper"], "upper");
-    if (n["initial_guess"]) v.initial_guess = readDoubles(c, n["initial_guess"], "initial_guess");
-    if (n["columns"])
-      for (const auto& col : n["columns"]) v.columns.push_back(col.as<std::string>());
+    const std::string what = "variable '" + v.name + "'";
+    v.size = n["size"] ? readInt(c, n["size"], what + ": size", 1, kMaxVariableSize) : 1;
+    if (n["lower"]) v.lower = readDoubles(c, n["lower"], what + ": lower", true);
+    if (n["upper"]) v.upper = readDoubles(c, n["upper"], what + ": upper", true);
+    if (n["initial_guess"]) {
+      v.initial_guess = readDoubles(c, n["initial_guess"], what + ": initial_guess");
+      guess_given[v.name] = n["initial_guess"];
+    }
+    bounds_given[v.name] = static_cast<const YAML::Node&>(n);
+    if (const YAML::Node cols = n["columns"]) {
+      if (!cols.IsSequence()) fail(c, cols, what + ": columns must be a list of names");
+      for (const auto& col : cols) v.columns.push_back(readName(c, col, what + ": columns"));
+    }
+    if (n["doc"]) v.doc = readText(c, n["doc"], what + ": doc");
     try {
       problem->layout.declare(v);
     } catch (const ConfigError& err) {
@@ -357,11 +666,15 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
         }
       }
       checkKeys(c, it->second, {"lower", "upper", "initial_guess"}, "bounds of '" + name + "'");
+      bounds_given[name] = it->second;
+      if (it->second["initial_guess"]) guess_given[name] = it->second["initial_guess"];
       for (auto& v : vars) {
         if (v.spec.name != name) continue;
         auto set = [&](const char* key, std::vector<double>& dst) {
           if (!it->second[key]) return;
-          std::vector<double> val = readDoubles(c, it->second[key], key);
+          std::vector<double> val =
+              readDoubles(c, it->second[key], "bounds of '" + name + "': " + key,
+                          std::string(key) != "initial_guess");
           if (val.size() == 1 && v.spec.size > 1) val.assign(v.spec.size, val[0]);
           if (static_cast<int>(val.size()) != v.spec.size)
             fail(c, it->second[key],
@@ -375,6 +688,11 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
       }
     }
   }
+  for (const auto& v : vars) {
+    const auto given = bounds_given.find(v.spec.name);
+    checkBounds(c, v.spec, given == bounds_given.end() ? YAML::Node() : given->second,
+                guess_given.count(v.spec.name) ? guess_given[v.spec.name] : YAML::Node());
+  }
 
   // Terms.
   for (size_t i = 0; i < problem->components.size(); ++i) {
@@ -384,7 +702,14 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
       comp.bind(problem->layout);
       for (auto& t : comp.dynamics()) problem->dynamics_terms.push_back({e.instance, e.plugin, t});
       for (auto& t : comp.constraints()) {
-        if (e.node["knots"]) t.knots = KnotSelection::parse(e.node["knots"].as<std::string>());
+        if (const YAML::Node knots = e.node["knots"]) {
+          const std::string selection = readText(c, knots, "knots");
+          try {
+            t.knots = KnotSelection::parse(selection);
+          } catch (const ConfigError& err) {
+            fail(c, knots, err.what());
+          }
+        }
         if (t.lower.size() != static_cast<size_t>(t.function->outputSize()) ||
             t.upper.size() != static_cast<size_t>(t.function->outputSize()))
           throw Error("constraint '" + t.function->name() + "' has bounds of the wrong size");
@@ -393,9 +718,13 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
       for (auto& t : comp.costs()) {
         if (t.function->outputSize() != 1)
           throw Error("cost '" + t.function->name() + "' must have one output");
-        if (e.node["weight"]) t.weight.weight *= e.node["weight"].as<double>();
-        if (e.node["weight_growth"]) t.weight.growth = e.node["weight_growth"].as<double>();
-        if (e.node["weight_power"]) t.weight.power = e.node["weight_power"].as<double>();
+        // Weights: finite, and >= 0 so that a cost stays one; growth >= 0 keeps the base
+        // of (1 + growth t)^power positive.
+        if (e.node["weight"]) t.weight.weight *= readFinite(c, e.node["weight"], "weight", 0, kInf);
+        if (e.node["weight_growth"])
+          t.weight.growth = readFinite(c, e.node["weight_growth"], "weight_growth", 0, kInf);
+        if (e.node["weight_power"])
+          t.weight.power = readFinite(c, e.node["weight_power"], "weight_power", -kInf, kInf);
         problem->costs.push_back({e.instance, e.plugin, t});
       }
     } catch (const ConfigError&) {
@@ -420,16 +749,16 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
   checkKeys(c, h, {"intervals", "dt", "final_time", "final_time_variable", "start_time"},
             "horizon");
   if (!h["intervals"]) fail(c, h, "horizon: missing key 'intervals'");
-  problem->horizon.intervals = h["intervals"].as<int>();
-  if (problem->horizon.intervals < 1) fail(c, h["intervals"], "horizon: intervals must be >= 1");
+  problem->horizon.intervals = readInt(c, h["intervals"], "horizon.intervals", 1, kMaxIntervals);
   const int given =
       (h["dt"] ? 1 : 0) + (h["final_time"] ? 1 : 0) + (h["final_time_variable"] ? 1 : 0);
   if (given != 1) fail(c, h, "horizon: give exactly one of dt, final_time, final_time_variable");
-  if (h["dt"]) problem->horizon.dt = h["dt"].as<double>();
+  if (h["dt"]) problem->horizon.dt = readFinite(c, h["dt"], "horizon.dt", 0, kMaxTime, true);
   if (h["final_time"])
-    problem->horizon.dt = h["final_time"].as<double>() / problem->horizon.intervals;
+    problem->horizon.dt = readFinite(c, h["final_time"], "horizon.final_time", 0, kMaxTime, true) /
+                          problem->horizon.intervals;
   if (h["final_time_variable"]) {
-    const std::string tf = h["final_time_variable"].as<std::string>();
+    const std::string tf = readText(c, h["final_time_variable"], "horizon.final_time_variable");
     const VariableInfo* v = nullptr;
     try {
       v = &problem->layout.get(tf, "horizon");
@@ -441,10 +770,33 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
            "horizon: '" + tf + "' must be a scalar parameter variable");
     problem->horizon.final_time_variable = tf;
     const double guess = v->spec.initial_guess.empty() ? 1.0 : v->spec.initial_guess[0];
+    if (!(guess > 0 && guess <= kMaxTime))
+      fail(c, h["final_time_variable"],
+           "horizon: the initial guess of the final time '" + tf + "' is " + formatLimit(guess) +
+               "; it must be > 0 and <= " + formatLimit(kMaxTime) + " s");
     problem->horizon.dt = guess / problem->horizon.intervals;
   }
   if (!(problem->horizon.dt > 0)) fail(c, h, "horizon: the step must be positive");
-  if (h["start_time"]) problem->horizon.start_time = h["start_time"].as<double>();
+  if (h["start_time"])
+    problem->horizon.start_time =
+        readFinite(c, h["start_time"], "horizon.start_time", -kMaxTime, kMaxTime);
+  const long long nlp_size =
+      static_cast<long long>(problem->horizon.numKnots()) * problem->layout.knotSize();
+  if (nlp_size > kMaxNlpVariables)
+    fail(c, h["intervals"],
+         "horizon: " + std::to_string(problem->horizon.numKnots()) + " knots of " +
+             std::to_string(problem->layout.knotSize()) + " values are " +
+             std::to_string(nlp_size) + " NLP variables, more than " +
+             std::to_string(kMaxNlpVariables));
+  const double horizon_length = problem->horizon.intervals * problem->horizon.dt;
+  for (const auto& cost : problem->costs)
+    if (!std::isfinite(cost.term.weight.at(horizon_length)))
+      fail(c, h,
+           "the weight schedule of cost '" + cost.term.function->name() + "' of plugin '" +
+               cost.owner + "' overflows within the horizon (weight " +
+               formatLimit(cost.term.weight.weight) + ", weight_growth " +
+               formatLimit(cost.term.weight.growth) + ", weight_power " +
+               formatLimit(cost.term.weight.power) + ")");
 
   // Initial guess: variable defaults, then components.
   const int N = problem->horizon.numKnots();
@@ -471,6 +823,7 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
         for (auto& z : problem->initial_guess)
           for (int i = 0; i < v.spec.size; ++i) z[v.offset + i] = v.spec.initial_guess[i];
       }
+  clipGuess(problem->layout, problem->initial_guess);
 
   // Initial state.
   const int nx = problem->layout.numStates();
@@ -500,6 +853,15 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
              "initial_state." + name + ": expected " + std::to_string(v->spec.size) +
                  " values, got " + std::to_string(val.size()));
       for (int i = 0; i < v->spec.size; ++i) {
+        const double lo = v->spec.lower.empty() ? -kInf : v->spec.lower[i];
+        const double hi = v->spec.upper.empty() ? kInf : v->spec.upper[i];
+        if (val[i] < lo || val[i] > hi)
+          fail(c, it->second,
+               "initial_state." + name + ": " + columnNames(v->spec)[i] + " = " +
+                   formatLimit(val[i]) + " is outside its bounds [" + formatLimit(lo) + ", " +
+                   formatLimit(hi) + "]");
+      }
+      for (int i = 0; i < v->spec.size; ++i) {
         problem->initial_state[v->offset + i] = val[i];
         problem->initial_state_fixed[v->offset + i] = true;
         problem->initial_guess[0][v->offset + i] = val[i];
@@ -508,12 +870,14 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
   }
 
   // Integrator, transcription, solver.
+  std::string integrator_plugin;
   auto single = [&](const char* key, PluginKind kind) -> PluginEntry {
     if (!root[key]) fail(c, root, std::string("missing section '") + key + "'");
     return resolveEntry(c, root[key], kind, key, registry, {}, names, key);
   };
   {
     PluginEntry e = single("integrator", PluginKind::Integrator);
+    integrator_plugin = e.plugin;
     problem->integrator = construct(c, e, [&] {
       return e.cls->integrator(buildContext(c, e.instance, &s.resources), e.params);
     });
@@ -542,7 +906,7 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
     if (cap.uses_exact_hessian && !problem->integrator->providesExactHessian())
       fail(c, root["solver"],
            "solver '" + e.plugin + "' is set to use the exact Hessian, but integrator '" +
-               root["integrator"]["plugin"].as<std::string>() +
+               integrator_plugin +
                "' provides no second derivatives; choose a limited-memory Hessian for the "
                "solver (e.g. hessian: limited-memory) or another integrator");
   }
@@ -560,31 +924,38 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
               "mpc");
     s.has_mpc = true;
     if (!m["duration"]) fail(c, m, "mpc: missing key 'duration' (seconds of motion)");
-    s.mpc.duration = m["duration"].as<double>();
-    if (!(s.mpc.duration > 0)) fail(c, m["duration"], "mpc: duration must be positive");
-    if (m["apply_intervals"]) s.mpc.apply_intervals = m["apply_intervals"].as<int>();
-    if (s.mpc.apply_intervals < 1 || s.mpc.apply_intervals > problem->horizon.intervals)
-      fail(c, m["apply_intervals"],
-           "mpc: apply_intervals must be between 1 and the horizon's intervals");
-    if (m["max_iterations"]) s.mpc.max_iterations = m["max_iterations"].as<int>();
-    if (const YAML::Node a = m["accept_unconverged_violation"]) {
-      s.mpc.accept_unconverged_violation = a.as<double>();
-      if (!(s.mpc.accept_unconverged_violation >= 0))
-        fail(c, a, "mpc: accept_unconverged_violation must be a number >= 0");
+    s.mpc.duration = readFinite(c, m["duration"], "mpc.duration", 0, kMaxTime, true);
+    if (m["apply_intervals"])
+      s.mpc.apply_intervals =
+          readInt(c, m["apply_intervals"], "mpc.apply_intervals", 1, problem->horizon.intervals);
+    if (m["max_iterations"]) {
+      s.mpc.max_iterations =
+          readInt(c, m["max_iterations"], "mpc.max_iterations", 1, kMaxMpcIterations);
+    } else {
+      // The receding horizon runs duration / (apply_intervals dt) iterations (rounded).
+      const double step = s.mpc.apply_intervals * problem->horizon.dt;
+      const double iterations = s.mpc.duration / step;
+      if (!(iterations >= 0.5))
+        fail(c, m["duration"],
+             "mpc.duration: " + m["duration"].Scalar() +
+                 " s is less than half an MPC iteration (apply_intervals x dt = " +
+                 formatLimit(step) + " s), so no iteration would run");
+      if (iterations > kMaxMpcIterations)
+        fail(c, m["duration"],
+             "mpc.duration: " + m["duration"].Scalar() + " s makes " + formatLimit(iterations) +
+                 " MPC iterations of " + formatLimit(step) + " s, more than " +
+                 std::to_string(kMaxMpcIterations));
     }
-    if (const YAML::Node r = m["resume_unconverged"]) {
-      bool value = false;
-      if (!YAML::convert<bool>::decode(r, value))
-        fail(c, r, "mpc: resume_unconverged must be true or false");
-      s.mpc.resume_unconverged = value;
-    }
-    if (const YAML::Node f = m["feasible_iterate_after_failures"]) {
-      s.mpc.feasible_iterate_after_failures = f.IsScalar() ? f.as<int>(-1) : -1;
-      if (s.mpc.feasible_iterate_after_failures < 0)
-        fail(c, f, "mpc: feasible_iterate_after_failures must be an integer >= 0 (0: never)");
-    }
+    if (const YAML::Node a = m["accept_unconverged_violation"])
+      s.mpc.accept_unconverged_violation =
+          readFinite(c, a, "mpc.accept_unconverged_violation", 0, kInf);
+    if (const YAML::Node r = m["resume_unconverged"])
+      s.mpc.resume_unconverged = readFlag(c, r, "mpc: resume_unconverged");
+    if (const YAML::Node f = m["feasible_iterate_after_failures"])
+      s.mpc.feasible_iterate_after_failures =
+          readInt(c, f, "mpc.feasible_iterate_after_failures (0: never)", 0, kMaxMpcIterations);
     if (const YAML::Node r = m["first_plan_fallback"]) {
-      const std::string value = r.IsScalar() ? r.as<std::string>() : "";
+      const std::string value = r.IsScalar() ? r.Scalar() : "";
       using FirstPlan = MpcSettings::FirstPlanFallback;
       if (value == "none")
         s.mpc.first_plan_fallback = FirstPlan::None;

@@ -1,7 +1,12 @@
 #include "ocelot/params.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <climits>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <sstream>
 
 #include "ocelot/error.hpp"
@@ -81,6 +86,10 @@ Schema& Schema::size(int n) {
   params_.back().list_size = n;
   return *this;
 }
+Schema& Schema::allowInfinite() {
+  params_.back().allow_infinite = true;
+  return *this;
+}
 Schema& Schema::allowUnknown(bool allow) {
   allow_unknown_ = allow;
   return *this;
@@ -130,28 +139,91 @@ std::string closestMatch(const std::string& word, const std::vector<std::string>
 
 namespace {
 
+bool isIntegerText(const std::string& s) {
+  const size_t start = (!s.empty() && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
+  if (start == s.size()) return false;
+  return std::all_of(s.begin() + static_cast<long>(start), s.end(),
+                     [](char c) { return c >= '0' && c <= '9'; });
+}
+
+}  // namespace
+
+bool isPlainScalar(const YAML::Node& n) {
+  // "?": a plain scalar as parsed; "": a node built in code. Quoted scalars carry "!".
+  return n.IsScalar() && (n.Tag() == "?" || n.Tag().empty());
+}
+
+bool readNumber(const YAML::Node& n, double& out) {
+  if (!isPlainScalar(n)) return false;
+  const std::string& s = n.Scalar();
+  if (s == "inf" || s == "+inf") {
+    out = INFINITY;
+    return true;
+  }
+  if (s == "-inf") {
+    out = -INFINITY;
+    return true;
+  }
+  double v = 0;
+  if (!YAML::convert<double>::decode(n, v)) return false;
+  out = v;
+  return true;
+}
+
+bool readInteger(const YAML::Node& n, int& out) {
+  if (!isPlainScalar(n) || !isIntegerText(n.Scalar())) return false;
+  errno = 0;
+  const long long v = std::strtoll(n.Scalar().c_str(), nullptr, 10);
+  if (errno == ERANGE || v < INT_MIN || v > INT_MAX) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+
+bool readBool(const YAML::Node& n, bool& out) {
+  if (!isPlainScalar(n) || (n.Scalar() != "true" && n.Scalar() != "false")) return false;
+  out = n.Scalar() == "true";
+  return true;
+}
+
+std::string printableText(const std::string& text, size_t max_chars) {
+  std::string out;
+  for (size_t i = 0; i < text.size() && i < max_chars; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  if (text.size() > max_chars) out += "...";
+  return out;
+}
+
+std::string describeNode(const YAML::Node& n) {
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a map";
+  if (!n.IsScalar()) return "null";
+  const std::string text = printableText(n.Scalar(), 40);
+  if (n.Tag() == "!") return "the quoted string '\"" + text + "\"'";
+  if (!isPlainScalar(n)) return "'" + text + "' tagged " + n.Tag();
+  return "'" + text + "'";
+}
+
+namespace {
+
 [[noreturn]] void failAt(const YAML::Node& node, const std::string& file,
                          const std::string& context, const std::string& key,
                          const std::string& message) {
   throw ConfigError(nodeLocation(node, file) + ": " + context + ", key '" + key + "': " + message);
 }
 
-bool parseDouble(const YAML::Node& n, double& out) {
-  if (!n.IsScalar()) return false;
-  try {
-    out = n.as<double>();
-  } catch (const YAML::Exception&) {
-    return false;
-  }
-  const std::string s = n.Scalar();
-  if (s == ".inf" || s == "inf") out = INFINITY;
-  if (s == "-.inf" || s == "-inf") out = -INFINITY;
-  return true;
-}
-
 void checkNumber(const ParamSpec& spec, double v, const YAML::Node& n, const std::string& file,
                  const std::string& context) {
   if (std::isnan(v)) failAt(n, file, context, spec.name, "NaN is not allowed");
+  if (std::isinf(v) && !spec.allow_infinite)
+    failAt(n, file, context, spec.name, n.Scalar() + " is not allowed: expected a finite number");
   if (spec.min) {
     const bool bad = spec.min_exclusive ? !(v > *spec.min) : !(v >= *spec.min);
     if (bad) {
@@ -174,33 +246,28 @@ void checkType(const ParamSpec& spec, const YAML::Node& n, const std::string& fi
     failAt(n, file, context, spec.name,
            std::string("expected ") + paramTypeName(spec.type) + ", got " + got);
   };
-  auto describe = [&]() -> std::string {
-    if (n.IsScalar()) return "'" + n.Scalar() + "'";
-    if (n.IsSequence()) return "a list";
-    if (n.IsMap()) return "a map";
-    return "null";
-  };
+  auto describe = [&]() { return describeNode(n); };
   double d;
   switch (spec.type) {
-    case ParamType::Bool:
-      try {
-        if (!n.IsScalar()) wrong(describe());
-        n.as<bool>();
-      } catch (const YAML::Exception&) {
+    case ParamType::Bool: {
+      bool b;
+      if (!readBool(n, b)) wrong(describe() + " (expected true or false)");
+      break;
+    }
+    case ParamType::Int: {
+      int v = 0;
+      if (!readInteger(n, v)) {
+        if (isPlainScalar(n) && isIntegerText(n.Scalar()))
+          failAt(n, file, context, spec.name,
+                 "value " + n.Scalar() + " out of range: an int is at most " +
+                     std::to_string(INT_MAX) + " in magnitude");
         wrong(describe());
       }
+      checkNumber(spec, static_cast<double>(v), n, file, context);
       break;
-    case ParamType::Int:
-      try {
-        if (!n.IsScalar()) wrong(describe());
-        const long v = n.as<long>();
-        checkNumber(spec, static_cast<double>(v), n, file, context);
-      } catch (const YAML::Exception&) {
-        wrong(describe());
-      }
-      break;
+    }
     case ParamType::Double:
-      if (!parseDouble(n, d)) wrong(describe());
+      if (!readNumber(n, d)) wrong(describe());
       checkNumber(spec, d, n, file, context);
       break;
     case ParamType::String:
@@ -217,7 +284,7 @@ void checkType(const ParamSpec& spec, const YAML::Node& n, const std::string& fi
       break;
     case ParamType::DoubleList:
       if (n.IsScalar()) {  // a single number stands for a one-element list
-        if (!parseDouble(n, d)) wrong(describe());
+        if (!readNumber(n, d)) wrong(describe());
         checkNumber(spec, d, n, file, context);
         if (spec.list_size && *spec.list_size != 1)
           failAt(n, file, context, spec.name,
@@ -226,7 +293,9 @@ void checkType(const ParamSpec& spec, const YAML::Node& n, const std::string& fi
       }
       if (!n.IsSequence()) wrong(describe());
       for (const auto& e : n) {
-        if (!parseDouble(e, d)) failAt(e, file, context, spec.name, "list element is not a number");
+        if (!readNumber(e, d))
+          failAt(e, file, context, spec.name,
+                 "list element " + describeNode(e) + " is not a number");
         checkNumber(spec, d, e, file, context);
       }
       if (spec.list_size && static_cast<int>(n.size()) != *spec.list_size)
@@ -237,7 +306,9 @@ void checkType(const ParamSpec& spec, const YAML::Node& n, const std::string& fi
     case ParamType::StringList:
       if (!n.IsSequence()) wrong(describe());
       for (const auto& e : n)
-        if (!e.IsScalar()) failAt(e, file, context, spec.name, "list element is not a string");
+        if (!e.IsScalar())
+          failAt(e, file, context, spec.name,
+                 "list element " + describeNode(e) + " is not a string");
       if (spec.list_size && static_cast<int>(n.size()) != *spec.list_size)
         failAt(n, file, context, spec.name,
                "expected " + std::to_string(*spec.list_size) + " elements, got " +
@@ -261,8 +332,15 @@ Params validateParams(const Schema& schema, const YAML::Node& node, const std::s
   std::vector<std::string> valid;
   for (const auto& p : schema.params()) valid.push_back(p.name);
   for (const auto& r : reserved_keys) valid.push_back(r);
+  std::map<std::string, YAML::Node> seen;
   for (auto it = node.begin(); it != node.end(); ++it) {
+    if (!it->first.IsScalar())
+      throw ConfigError(nodeLocation(it->first, file) + ": " + context +
+                        ": a key must be a name, not " + describeNode(it->first));
     const std::string key = it->first.Scalar();
+    if (!seen.emplace(key, it->first).second)
+      throw ConfigError(nodeLocation(it->first, file) + ": " + context + ": duplicate key '" + key +
+                        "' (first at " + nodeLocation(seen[key], file) + ")");
     if (std::find(reserved_keys.begin(), reserved_keys.end(), key) != reserved_keys.end()) continue;
     const ParamSpec* spec = schema.find(key);
     if (!spec) {
@@ -308,18 +386,28 @@ YAML::Node Params::node(const std::string& key) const {
 }
 
 bool Params::getBool(const std::string& key) const {
-  return node(key).as<bool>();
+  const YAML::Node n = node(key);
+  bool b = false;
+  if (!readBool(n, b)) fail(key, "expected true or false, got " + describeNode(n));
+  return b;
 }
 int Params::getInt(const std::string& key) const {
-  return node(key).as<int>();
+  const YAML::Node n = node(key);
+  int v = 0;
+  if (!readInteger(n, v)) fail(key, "expected an int, got " + describeNode(n));
+  return v;
 }
 double Params::getDouble(const std::string& key) const {
+  const YAML::Node n = node(key);
   double d = 0;
-  if (!parseDouble(node(key), d)) fail(key, "not a number");
+  if (!readNumber(n, d)) fail(key, "expected a number, got " + describeNode(n));
+  if (std::isnan(d)) fail(key, "NaN is not allowed");
   return d;
 }
 std::string Params::getString(const std::string& key) const {
-  return node(key).as<std::string>();
+  const YAML::Node n = node(key);
+  if (!n.IsScalar()) fail(key, "expected a string, got " + describeNode(n));
+  return n.Scalar();
 }
 std::vector<double> Params::getDoubles(const std::string& key) const {
   std::vector<double> out;
@@ -328,16 +416,23 @@ std::vector<double> Params::getDoubles(const std::string& key) const {
     out.push_back(getDouble(key));
     return out;
   }
+  if (!n.IsSequence()) fail(key, "expected a list of numbers, got " + describeNode(n));
   for (const auto& e : n) {
     double d = 0;
-    if (!parseDouble(e, d)) fail(key, "list element is not a number");
+    if (!readNumber(e, d) || std::isnan(d))
+      fail(key, "list element " + describeNode(e) + " is not a number");
     out.push_back(d);
   }
   return out;
 }
 std::vector<std::string> Params::getStrings(const std::string& key) const {
   std::vector<std::string> out;
-  for (const auto& e : node(key)) out.push_back(e.as<std::string>());
+  const YAML::Node n = node(key);
+  if (!n.IsSequence()) fail(key, "expected a list of strings, got " + describeNode(n));
+  for (const auto& e : n) {
+    if (!e.IsScalar()) fail(key, "list element " + describeNode(e) + " is not a string");
+    out.push_back(e.Scalar());
+  }
   return out;
 }
 

@@ -1,9 +1,40 @@
 #include "ocelot/variables.hpp"
 
+#include <cstdio>
+
 #include "ocelot/error.hpp"
 #include "ocelot/params.hpp"
 
 namespace ocelot {
+
+std::string outputNameProblem(const std::string& name) {
+  if (name.empty()) return "the name is empty";
+  if (name.size() > kMaxNameLength)
+    return "the name has " + std::to_string(name.size()) + " characters, more than " +
+           std::to_string(kMaxNameLength);
+  auto allowed = [](unsigned char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-' || c == '.';
+  };
+  for (size_t i = 0; i < name.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(name[i]);
+    if (allowed(c)) continue;
+    char shown[16];
+    if (c >= 0x20 && c < 0x7f)
+      std::snprintf(shown, sizeof shown, "'%c'", c);
+    else
+      std::snprintf(shown, sizeof shown, "byte 0x%02x", c);
+    return "character " + std::to_string(i + 1) + " is " + shown;
+  }
+  const unsigned char first = static_cast<unsigned char>(name[0]);
+  if (!((first >= 'a' && first <= 'z') || (first >= 'A' && first <= 'Z') || first == '_'))
+    return "it must start with a letter or '_'";
+  return "";
+}
+
+bool isOutputName(const std::string& name) {
+  return outputNameProblem(name).empty();
+}
 
 const char* variableKindName(VariableKind kind) {
   switch (kind) {
@@ -38,9 +69,22 @@ void VariableLayout::declare(VariableSpec spec) {
   if (finalized_) throw Error("variable '" + spec.name + "' declared after the layout was fixed");
   if (spec.name.empty())
     throw ConfigError("plugin '" + spec.owner + "' declares a variable with no name");
-  if (spec.size <= 0)
+  const std::string bad_name = outputNameProblem(spec.name);
+  if (!bad_name.empty())
+    throw ConfigError("plugin '" + spec.owner + "' declares a variable named '" +
+                      printableText(spec.name) + "': " + bad_name +
+                      " (variable names appear in the outputs: ASCII letters, digits, '_', '-' "
+                      "and '.', starting with a letter or '_')");
+  if (spec.size <= 0 || spec.size > kMaxVariableSize)
     throw ConfigError("variable '" + spec.name + "' of plugin '" + spec.owner + "' has size " +
-                      std::to_string(spec.size) + "; expected > 0");
+                      std::to_string(spec.size) + "; expected 1 to " +
+                      std::to_string(kMaxVariableSize));
+  long long knot_size = spec.size;
+  for (const auto& v : variables_) knot_size += v.spec.size;
+  if (knot_size > kMaxKnotSize)
+    throw ConfigError("variable '" + spec.name + "' of plugin '" + spec.owner +
+                      "' makes the knot vector " + std::to_string(knot_size) +
+                      " values long, more than " + std::to_string(kMaxKnotSize));
   auto it = index_.find(spec.name);
   if (it != index_.end())
     throw ConfigError("variable '" + spec.name + "' is claimed by two plugins: '" +
@@ -57,6 +101,13 @@ void VariableLayout::declare(VariableSpec spec) {
   if (!spec.columns.empty() && static_cast<int>(spec.columns.size()) != spec.size)
     throw ConfigError("variable '" + spec.name + "': " + std::to_string(spec.columns.size()) +
                       " column names for size " + std::to_string(spec.size));
+  for (const auto& column : spec.columns) {
+    const std::string bad = outputNameProblem(column);
+    if (!bad.empty())
+      throw ConfigError("variable '" + spec.name + "' of plugin '" + spec.owner +
+                        "' has a column named '" + printableText(column) + "': " + bad +
+                        " (column names appear in trajectory.csv)");
+  }
   index_[spec.name] = variables_.size();
   VariableInfo info;
   info.spec = std::move(spec);

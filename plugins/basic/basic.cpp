@@ -205,7 +205,9 @@ OCELOT_PLUGIN(registrar) {
       Schema()
           .required("variable", ParamType::String, "name of the variable")
           .optional("lower", ParamType::DoubleList, "lower bounds (default -inf)")
-          .optional("upper", ParamType::DoubleList, "upper bounds (default +inf)"),
+          .allowInfinite()
+          .optional("upper", ParamType::DoubleList, "upper bounds (default +inf)")
+          .allowInfinite(),
       [](const BuildContext& ctx, const Params& p) {
         return std::make_shared<VariableConstraint>(ctx.instance_name, p, false, KnotSelection{});
       },

@@ -35,6 +35,7 @@ struct ParamSpec {
   std::optional<double> min;  // inclusive bounds for numbers and list elements
   std::optional<double> max;
   bool min_exclusive = false;
+  bool allow_infinite = false;       // numbers may be .inf / -.inf (never NaN)
   std::vector<std::string> choices;  // allowed values for String
   std::optional<int> list_size;      // fixed size for lists
 };
@@ -53,6 +54,8 @@ class Schema {
   Schema& range(double lo, double hi);
   Schema& choices(std::vector<std::string> values);
   Schema& size(int n);
+  // Accept .inf and -.inf (e.g. bounds); numbers are finite otherwise.
+  Schema& allowInfinite();
   // Parameters not listed are accepted when true (used by option pass-through slots).
   Schema& allowUnknown(bool allow = true);
 
@@ -67,6 +70,24 @@ class Schema {
 
 // Where a YAML node came from: "file:line:column".
 std::string nodeLocation(const YAML::Node& node, const std::string& file);
+
+// Strict readers of YAML scalars, used by every schema check, the core's own
+// sections and plugins that read values inside their maps. A number or a
+// boolean is a plain scalar: neither quoted ("1") nor tagged (!!int 1). Each
+// returns false when `n` is not one (and leaves `out` alone).
+bool isPlainScalar(const YAML::Node& n);
+// Decimal or exponent notation, .inf / -.inf (also inf / -inf) and .nan: the
+// caller decides whether non-finite values are allowed.
+bool readNumber(const YAML::Node& n, double& out);
+// Decimal digits with an optional sign (no hex, octal or exponent), within int.
+bool readInteger(const YAML::Node& n, int& out);
+// true or false (not yes/no/on/off).
+bool readBool(const YAML::Node& n, bool& out);
+// The node for messages: its text ('1', or '"1"' when quoted), a list, a map or null.
+std::string describeNode(const YAML::Node& n);
+// `text` for a message: control and non-ASCII bytes as \xNN, at most `max_chars`
+// characters (then "...").
+std::string printableText(const std::string& text, size_t max_chars = 200);
 
 // A validated parameter set: the plugin's YAML node with defaults filled in.
 class Params {

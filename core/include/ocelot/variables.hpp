@@ -21,6 +21,19 @@ enum class VariableShape {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Largest variable and knot vector a layout accepts (a declaration beyond them
+// is a ConfigError naming the variable and its plugin).
+constexpr int kMaxVariableSize = 1000;
+constexpr int kMaxKnotSize = 10000;
+
+// Names that end up in output files (variable, column and plugin instance names):
+// ASCII letters, digits, '_', '-' and '.', starting with a letter or '_', at most
+// kMaxNameLength characters, so that they need no quoting in CSV or JSON.
+constexpr size_t kMaxNameLength = 100;
+bool isOutputName(const std::string& name);
+// Why `name` is not an output name, e.g. "'z,y' has the character ','"; empty if it is one.
+std::string outputNameProblem(const std::string& name);
+
 struct VariableSpec {
   std::string name;
   VariableKind kind = VariableKind::State;
@@ -44,7 +57,8 @@ struct VariableInfo {
 
 class VariableLayout {
  public:
-  // Throws ConfigError if a name is declared twice (naming both owners).
+  // Throws ConfigError if a name is declared twice (naming both owners), is not an
+  // output name (nor a column), or the sizes pass kMaxVariableSize / kMaxKnotSize.
   void declare(VariableSpec spec);
   // Assigns offsets; after this no more declarations.
   void finalize();
