@@ -17,7 +17,15 @@ target_include_directories(ocelot_robot PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ocelot_robot PUBLIC cxx_std_17)
-target_link_libraries(ocelot_robot PUBLIC Eigen3::Eigen PRIVATE PkgConfig::URDFDOM)
+# ocelot_core for readInputFile (regular files only, a size limit).
+target_link_libraries(ocelot_robot PUBLIC Eigen3::Eigen PRIVATE PkgConfig::URDFDOM ocelot_core)
+# The call-order assertions (assert, on without NDEBUG) also in an optimised build, e.g. for a
+# sanitizer build: -DOCELOT_ROBOT_ASSERTIONS=ON.
+option(OCELOT_ROBOT_ASSERTIONS "Keep the robot library's call-order assertions in release builds" OFF)
+if(OCELOT_ROBOT_ASSERTIONS)
+  target_compile_options(ocelot_robot PRIVATE -UNDEBUG)
+  target_compile_definitions(ocelot_robot PUBLIC OCELOT_ROBOT_ASSERTIONS)
+endif()
 target_compile_options(ocelot_robot PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 set_target_properties(ocelot_robot PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME robot)

@@ -1,16 +1,19 @@
 // Model loading from URDF (urdfdom) and Model accessors.
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "impl.hpp"
+#include "ocelot/error.hpp"
+#include "ocelot/file.hpp"
 
 namespace ocelot::robot {
 
@@ -59,6 +62,26 @@ namespace {
 
 [[noreturn]] void fail(const std::string& file, const std::string& what) {
   throw ModelError("ocelot::robot: " + what + " (URDF '" + file + "')");
+}
+
+/// Deeper kinematic trees are refused: the traversal recurses once per link.
+constexpr int kMaxTreeDepth = 1000;
+/// Relative slack of the inertia triangle inequality, for rounded URDF values.
+constexpr double kInertiaTolerance = 1e-6;
+
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
+  return out.str();
+}
+
+bool finitePose(const urdf::Pose& p) {
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  for (double v : {p.position.x, p.position.y, p.position.z, x, y, z, w})
+    if (!std::isfinite(v)) return false;
+  return true;
 }
 
 const char* typeName(int type) {
@@ -116,6 +139,7 @@ class Builder {
     m->urdf_path = file_;
     for (const auto& [name, joint] : urdf_->joints_) joint_candidates_.push_back(name);
     for (const auto& [name, link] : urdf_->links_) link_candidates_.push_back(name);
+    checkTree();
     checkJoints();
     const std::string base = opt_.base_link.empty() ? urdf_->getRoot()->name : opt_.base_link;
     auto base_link = urdf_->getLink(base);
@@ -124,8 +148,12 @@ class Builder {
     m->base_link = base;
     m->bodies.emplace_back();
     acc_.emplace_back();
-    visit(base_link, nullptr, 0, Pose());
+    visit(base_link, nullptr, 0, Pose(), 0);
     m->bodies[0].subtree_end = static_cast<int>(m->bodies.size());
+    for (const auto& [name, link] : urdf_->links_)
+      if (!m->frame_index.count(name))
+        fail(file_, "link '" + name + "' is not connected to the base link '" + base +
+                        "' (its joints form a cycle, or it has no parent joint)");
     finish();
     for (const auto& name : opt_.frames)
       if (!m->frame_index.count(name))
@@ -135,6 +163,23 @@ class Builder {
   }
 
  private:
+  /// A URDF is a tree: every link has at most one parent joint, and no joint connects a link
+  /// to itself. (urdfdom keeps the last parent joint of a link it reads twice; the traversal
+  /// would then run around the loop without end.)
+  void checkTree() {
+    std::map<std::string, std::string> parent_joint;  // child link -> joint
+    for (const auto& [name, joint] : urdf_->joints_) {
+      if (joint->parent_link_name == joint->child_link_name)
+        fail(file_,
+             "joint '" + name + "' connects link '" + joint->child_link_name + "' to itself");
+      const auto [it, fresh] = parent_joint.emplace(joint->child_link_name, name);
+      if (!fresh)
+        fail(file_, "link '" + joint->child_link_name + "' has two parent joints, '" + it->second +
+                        "' and '" + name +
+                        "'; a URDF is a tree: every link but the root has one parent joint");
+    }
+  }
+
   void checkJoints() {
     const int n = static_cast<int>(opt_.joints.size());
     m_->n = n;
@@ -166,8 +211,19 @@ class Builder {
       const bool limited = t != urdf::Joint::CONTINUOUS && joint->limits;
       m_->lower[j] = limited ? joint->limits->lower : -inf;
       m_->upper[j] = limited ? joint->limits->upper : inf;
-      m_->velocity[j] =
-          (joint->limits && joint->limits->velocity > 0) ? joint->limits->velocity : inf;
+      m_->velocity[j] = joint->limits ? joint->limits->velocity : inf;
+      if (joint->limits) {
+        const urdf::JointLimits& l = *joint->limits;
+        for (const auto& [what, value] :
+             {std::pair<const char*, double>{"velocity", l.velocity}, {"effort", l.effort}})
+          if (!(value > 0) || !std::isfinite(value))
+            fail(file_, "controlled joint '" + name + "' has the " + what + " limit " +
+                            number(value) + "; it must be positive and finite");
+        if (limited && (!std::isfinite(l.lower) || !std::isfinite(l.upper) || l.lower > l.upper))
+          fail(file_, "controlled joint '" + name + "' has the position limits [" +
+                          number(l.lower) + ", " + number(l.upper) +
+                          "]; they must be finite with lower <= upper");
+      }
     }
     for (const auto& [name, value] : opt_.locked_joint_positions) {
       auto joint = urdf_->getJoint(name);
@@ -184,14 +240,36 @@ class Builder {
     }
   }
 
+  /// A link without <inertial> is massless (legal URDF); one with it needs a positive finite
+  /// mass and an inertia that a rigid body can have: finite, positive definite, and principal
+  /// moments satisfying the triangle inequality (I1 + I2 >= I3). urdfdom leaves mass and
+  /// inertia at 0 when it cannot read them (it prints why), so such links fail here.
+  void checkInertial(const urdf::Link& link, const Matrix3d& I) {
+    const urdf::Inertial& in = *link.inertial;
+    const std::string where = "link '" + link.name + "'";
+    if (!(in.mass > 0.0) || !std::isfinite(in.mass))
+      fail(file_, where + " has the mass " + number(in.mass) +
+                      "; an <inertial> needs a positive, finite mass (urdfdom reads a value it "
+                      "cannot parse as 0 and prints a message)");
+    if (!I.allFinite()) fail(file_, where + " has a non-finite inertia");
+    if (!finitePose(in.origin)) fail(file_, where + " has a non-finite <inertial> origin");
+    const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Matrix3d>(I).eigenvalues();
+    const std::string shown = "principal moments " + number(moments[0]) + ", " +
+                              number(moments[1]) + ", " + number(moments[2]);
+    if (!(moments[0] > 0.0))
+      fail(file_, where + " has an inertia that is not positive definite (" + shown + ")");
+    if (moments[0] + moments[1] < moments[2] - kInertiaTolerance * moments.sum())
+      fail(file_, where + " has an inertia that no rigid body has (" + shown +
+                      "; the two smaller must add up to at least the largest)");
+  }
+
   void addInertial(int body, const urdf::Link& link, const Pose& body_link) {
     if (!link.inertial) return;
     const urdf::Inertial& in = *link.inertial;
-    if (!(in.mass >= 0.0) || !std::isfinite(in.mass))
-      fail(file_, "link '" + link.name + "' has an invalid mass");
-    const Pose p = body_link * toPose(in.origin);
     Matrix3d I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    checkInertial(link, I);
+    const Pose p = body_link * toPose(in.origin);
     const Vector3d& c = p.p;
     BodyAccumulator& a = acc_[body];
     a.mass += in.mass;
@@ -203,8 +281,13 @@ class Builder {
   /// Depth-first visit: `link` belongs to `body` with placement `body_link`; `from` is the joint
   /// we arrived through (nullptr for the base).
   void visit(const urdf::LinkConstSharedPtr& link, const urdf::Joint* from, int body,
-             const Pose& body_link) {
-    m_->frame_index.emplace(link->name, static_cast<int>(m_->frames.size()));
+             const Pose& body_link, int depth) {
+    if (depth > kMaxTreeDepth)
+      fail(file_, "the kinematic tree is more than " + std::to_string(kMaxTreeDepth) +
+                      " links deep at link '" + link->name + "'");
+    if (!m_->frame_index.emplace(link->name, static_cast<int>(m_->frames.size())).second)
+      fail(file_,
+           "link '" + link->name + "' is reached twice from the base: the joints form a cycle");
     m_->frames.push_back({link->name, body, body_link});
     addInertial(body, *link, body_link);
 
@@ -217,25 +300,28 @@ class Builder {
       auto other = urdf_->getLink(other_name);
       if (!other)
         fail(file_, "joint '" + joint->name + "' refers to missing link '" + other_name + "'");
-      traverse(*joint, forward, other, body, body_link);
+      traverse(*joint, forward, other, body, body_link, depth + 1);
     }
   }
 
   void traverse(const urdf::Joint& joint, bool forward, const urdf::LinkConstSharedPtr& other,
-                int body, const Pose& body_link) {
+                int body, const Pose& body_link, int depth) {
     const int t = joint.type;
     if (t != urdf::Joint::FIXED && t != urdf::Joint::REVOLUTE && t != urdf::Joint::CONTINUOUS &&
         t != urdf::Joint::PRISMATIC)
       fail(file_, "joint '" + joint.name + "' has unsupported type '" + typeName(t) +
                       "' (floating and planar joints are not supported anywhere in the tree)");
+    if (!finitePose(joint.parent_to_joint_origin_transform))
+      fail(file_, "joint '" + joint.name + "' has a non-finite origin");
     const Pose origin = toPose(joint.parent_to_joint_origin_transform);
     if (t == urdf::Joint::FIXED) {
-      visit(other, &joint, body, body_link * (forward ? origin : origin.inverse()));
+      visit(other, &joint, body, body_link * (forward ? origin : origin.inverse()), depth);
       return;
     }
     const JointType type =
         t == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
     Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+    if (!axis.allFinite()) fail(file_, "joint '" + joint.name + "' has a non-finite axis");
     if (!(axis.norm() > 1e-12)) fail(file_, "joint '" + joint.name + "' has a zero axis");
     axis.normalize();
     // Reversed traversal: T_child_parent = (origin * M(a, s))^-1 = M(-a, s) * origin^-1, with
@@ -247,7 +333,7 @@ class Builder {
       const double value = it == opt_.locked_joint_positions.end() ? 0.0 : it->second;
       const Pose motion = jointMotion(type, axis, value);
       visit(other, &joint, body,
-            forward ? body_link * origin * motion : body_link * motion * origin.inverse());
+            forward ? body_link * origin * motion : body_link * motion * origin.inverse(), depth);
       return;
     }
     const int k = static_cast<int>(m_->bodies.size());
@@ -261,7 +347,7 @@ class Builder {
     m_->bodies.push_back(b);
     acc_.emplace_back();
     m_->joint_body[b.joint] = k;
-    visit(other, &joint, k, forward ? Pose() : origin.inverse());
+    visit(other, &joint, k, forward ? Pose() : origin.inverse(), depth);
     m_->bodies[k].subtree_end = static_cast<int>(m_->bodies.size());
   }
 
@@ -313,12 +399,13 @@ void checkFrame(const ModelImpl& model, FrameIndex frame) {
 // ------------------------------------------------------------------------ loadModel / Model
 std::shared_ptr<const Model> loadModel(const ModelOptions& options) {
   const std::string& file = options.urdf_path;
-  std::ifstream in(file, std::ios::binary);
-  if (file.empty() || !in)
-    throw ModelError("ocelot::robot: cannot open URDF file '" + file + "' (missing or unreadable)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(buffer.str());
+  std::string text;
+  try {
+    text = readInputFile(file, "URDF file");  // regular files only, up to a size limit
+  } catch (const Error& e) {
+    throw ModelError(std::string("ocelot::robot: cannot open ") + e.what());
+  }
+  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(text);
   if (!urdf || !urdf->getRoot())
     throw ModelError("ocelot::robot: malformed URDF file '" + file +
                      "' (urdfdom could not parse it; its messages are printed above)");

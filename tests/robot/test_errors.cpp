@@ -5,6 +5,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -181,13 +183,139 @@ TEST(Errors, SizeMismatchSaysExpectedAndGot) {
               HasSubstr("frame index 999 out of range"));
 }
 
+// ---------------------------------------------------------------- malformed robot models
+
+/// A URDF of links a, b, c, ... with the given <inertial> (or none) and joints as XML.
+std::string urdfOf(const std::vector<std::string>& links, const std::string& joints,
+                   const std::string& inertial = kInertial) {
+  std::string text = "<robot name=\"t\">";
+  for (const auto& l : links) text += "<link name=\"" + l + "\">" + inertial + "</link>";
+  return text + joints + "</robot>";
+}
+
+std::string joint(const std::string& name, const std::string& type, const std::string& parent,
+                  const std::string& child, const std::string& limit = "") {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+         "\"/><child link=\"" + child + "\"/><axis xyz=\"0 0 1\"/>" + limit + "</joint>";
+}
+
+std::string loadError(const std::string& file, const std::string& urdf,
+                      std::vector<std::string> joints = {}) {
+  ModelOptions o;
+  o.urdf_path = writeTemp(file, urdf);
+  o.joints = std::move(joints);
+  return errorOf([&] { loadModel(o); });
+}
+
+// A link with two parent joints made the traversal recurse without end (SIGSEGV).
+TEST(BadModels, LinkWithTwoParentsIsRefusedNamingBothJoints) {
+  const std::string urdf =
+      urdfOf({"a", "b", "c"}, joint("j_ac", "fixed", "a", "c") + joint("j_bc", "fixed", "b", "c") +
+                                  joint("j_ab", "fixed", "a", "b"));
+  EXPECT_THAT(loadError("two_parents.urdf", urdf),
+              AllOf(HasSubstr("link 'c' has two parent joints"), HasSubstr("'j_ac'"),
+                    HasSubstr("'j_bc'"), HasSubstr("two_parents.urdf")));
+}
+
+TEST(BadModels, CyclesAndSelfLoopsAreRefused) {
+  // a <-> b form a loop that urdfdom accepts beside the root r.
+  EXPECT_THAT(loadError("cycle.urdf", urdfOf({"r", "a", "b"}, joint("j1", "fixed", "a", "b") +
+                                                                  joint("j2", "fixed", "b", "a"))),
+              AllOf(HasSubstr("is not connected to the base link 'r'"), HasSubstr("cycle")));
+  EXPECT_THAT(loadError("self.urdf", urdfOf({"a", "b"}, joint("j1", "fixed", "a", "b") +
+                                                            joint("j2", "fixed", "b", "b"))),
+              HasSubstr("joint 'j2' connects link 'b' to itself"));
+}
+
+TEST(BadModels, TooDeepATreeIsRefusedNotOverflowingTheStack) {
+  std::vector<std::string> links;
+  std::string joints;
+  for (int i = 0; i <= 5000; ++i) {
+    links.push_back("l" + std::to_string(i));
+    if (i > 0) joints += joint("j" + std::to_string(i), "fixed", links[i - 1], links[i]);
+  }
+  EXPECT_THAT(loadError("deep.urdf", urdfOf(links, joints)),
+              HasSubstr("more than 1000 links deep"));
+}
+
+// urdfdom prints an error for a mass it cannot read and keeps the link with mass 0; the link
+// lost its inertia silently.
+TEST(BadModels, InertialNeedsAPositiveFiniteMass) {
+  for (const std::string mass : {"heavy", "nan", "inf", "1e400", "0", "-1"}) {
+    const std::string inertial = "<inertial><mass value=\"" + mass +
+                                 "\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+                                 "iyz=\"0\" izz=\"1\"/></inertial>";
+    const std::string urdf = "<robot name=\"t\"><link name=\"a\">" + std::string(kInertial) +
+                             "</link><link name=\"b\">" + inertial + "</link>" +
+                             joint("j", "fixed", "a", "b") + "</robot>";
+    EXPECT_THAT(loadError("mass.urdf", urdf),
+                AllOf(HasSubstr("link 'b' has the mass"), HasSubstr("positive, finite mass"),
+                      HasSubstr("mass.urdf")))
+        << "mass " << mass;
+  }
+}
+
+TEST(BadModels, InertiaMustBeARigidBodys) {
+  auto inertia = [](const std::string& values) {
+    return "<inertial><mass value=\"1\"/><inertia " + values + "/></inertial>";
+  };
+  const std::string fixed = joint("j", "fixed", "a", "b");
+  // Not positive definite (a zero and a negative moment, an unreadable entry read as 0).
+  for (const std::string values :
+       {"ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"",
+        "ixx=\"1\" ixy=\"2\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"",
+        "ixx=\"heavy\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\""})
+    EXPECT_THAT(loadError("inertia.urdf", urdfOf({"a", "b"}, fixed, inertia(values))),
+                AllOf(HasSubstr("link 'a'"), HasSubstr("not positive definite")))
+        << values;
+  // Positive definite, but 1 + 1 < 3.
+  EXPECT_THAT(
+      loadError("triangle.urdf",
+                urdfOf({"a", "b"}, fixed,
+                       inertia("ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"3\""))),
+      AllOf(HasSubstr("link 'a'"), HasSubstr("no rigid body has"), HasSubstr("1, 1, 3")));
+  // A link without <inertial> is massless, and legal.
+  ModelOptions o;
+  o.urdf_path = writeTemp("massless_link.urdf",
+                          "<robot name=\"t\"><link name=\"a\">" + std::string(kInertial) +
+                              "</link><link name=\"b\"/>" + fixed + "</robot>");
+  EXPECT_DOUBLE_EQ(loadModel(o)->mass(), 1.0);
+}
+
+TEST(BadModels, ControlledJointsNeedPositiveVelocityAndEffortLimits) {
+  for (const auto& [limit, what] : std::vector<std::pair<std::string, std::string>>{
+           {"lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"0\"", "velocity limit 0"},
+           {"lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"-2\"", "velocity limit -2"},
+           {"lower=\"-1\" upper=\"1\" effort=\"0\" velocity=\"1\"", "effort limit 0"},
+           {"lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"", "position limits [1, -1]"}}) {
+    const std::string urdf =
+        urdfOf({"a", "b"}, joint("j", "revolute", "a", "b", "<limit " + limit + "/>"));
+    EXPECT_THAT(loadError("limits.urdf", urdf, {"j"}),
+                AllOf(HasSubstr("controlled joint 'j'"), HasSubstr(what)))
+        << limit;
+  }
+  // A continuous joint may have no <limit>: unbounded.
+  ModelOptions o;
+  o.urdf_path =
+      writeTemp("continuous_free.urdf", urdfOf({"a", "b"}, joint("j", "continuous", "a", "b")));
+  o.joints = {"j"};
+  EXPECT_EQ(loadModel(o)->jointVelocityLimits()[0], std::numeric_limits<double>::infinity());
+}
+
+TEST(BadModels, DevicesAreRefusedNotReadForever) {
+  ModelOptions o;
+  o.urdf_path = "/dev/zero";
+  EXPECT_THAT(errorOf([&] { loadModel(o); }),
+              AllOf(HasSubstr("/dev/zero"), HasSubstr("character device")));
+}
+
 }  // namespace
 }  // namespace ocelot::robot::test
 
 namespace ocelot::robot::test {
 namespace {
 
-#ifndef NDEBUG
+#if !defined(NDEBUG) || defined(OCELOT_ROBOT_ASSERTIONS)
 TEST(CallOrderDeathTest, QueriesBeforeTheirStageAssertInDebugBuilds) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   const auto model = loadModel(branchyOptions());

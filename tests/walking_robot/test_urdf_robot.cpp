@@ -215,6 +215,19 @@ TEST(UrdfRobotErrors, MalformedFileNamesKeyAndFile) {
       {"key 'urdf'", "malformed URDF file '" + path + "'"});
 }
 
+// /dev/zero was read forever.
+TEST(UrdfRobotErrors, DeviceIsRefusedNotRead) {
+  expectErrorContaining<ConfigError>(
+      [] { buildRobot(lynxWith("$DATA/robots/lynx/model.urdf", "/dev/zero")); },
+      {"key 'urdf'", "'/dev/zero'", "character device"});
+}
+
+TEST(UrdfRobotErrors, BothFeetOnOneFrame) {
+  expectErrorContaining<ConfigError>(
+      [] { buildRobot(lynxWith("frame: r_sole", "frame: l_sole")); },
+      {"key 'feet'", "feet 'left' and 'right' are both on frame 'l_sole'"});
+}
+
 TEST(UrdfRobotErrors, UnknownJointAndBaseLink) {
   expectErrorContaining<ConfigError>([] { buildRobot(lynxWith("torso_roll,", "torso_rol,")); },
                                      {"key 'joints'", "unknown joint 'torso_rol'", "torso_roll"});

@@ -16,17 +16,8 @@ std::string formatNumber(double v) {
 
 double finiteNumber(const Params& p, const std::string& key, const YAML::Node& n,
                     const std::string& what) {
-  double v = std::numeric_limits<double>::quiet_NaN();
-  bool parsed = n.IsScalar();
-  if (parsed) {
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      parsed = false;
-    }
-  }
-  if (!parsed)
-    p.fail(key, what + ": expected a number" + (n.IsScalar() ? ", got '" + n.Scalar() + "'" : ""));
+  double v = 0;
+  if (!readNumber(n, v)) p.fail(key, what + ": expected a number, got " + describeNode(n));
   if (!std::isfinite(v)) p.fail(key, what + ": " + n.Scalar() + " is not a finite number");
   return v;
 }

@@ -12,6 +12,7 @@
 #include "ocelot/error.hpp"
 #include "ocelot/robot/model.hpp"
 #include "ocelot/walking/variables.hpp"
+#include "walking_robot.hpp"
 
 namespace ocelot::walking {
 namespace {
@@ -102,9 +103,7 @@ bool hasMesh(const urdf::Link& link) {
 
 std::vector<VisualLink> urdfVisualLinks(const std::string& urdf_path, const std::string& base_link,
                                         double capsule_radius) {
-  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_path);
-  if (!urdf || !urdf->getRoot())
-    throw ConfigError("cannot read the URDF file '" + urdf_path + "' for its visual geometry");
+  const urdf::ModelInterfaceSharedPtr urdf = readUrdf(urdf_path);
   // Whether a link's subtree has any visual geometry.
   std::map<std::string, bool> geometric;
   std::function<bool(const urdf::Link&)> mark = [&](const urdf::Link& l) {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "ocelot/error.hpp"
+#include "ocelot/file.hpp"
 #include "robot_visual.hpp"
 #include "walking_robot.hpp"
 
@@ -92,6 +93,10 @@ std::vector<Foot> readFeet(const Params& p) {
   }
   if (out.empty()) p.fail("feet", "no feet given (expected 'left' and/or 'right')");
   std::sort(out.begin(), out.end(), [](const Foot& a, const Foot& b) { return a.name < b.name; });
+  for (size_t i = 1; i < out.size(); ++i)
+    if (out[i].frame == out[0].frame)
+      p.fail("feet", "feet '" + out[0].name + "' and '" + out[i].name + "' are both on frame '" +
+                         out[0].frame + "'; each foot needs its own sole frame");
   return out;
 }
 
@@ -172,9 +177,12 @@ std::shared_ptr<RobotResource> buildUrdfRobot(const BuildContext& ctx, const Par
            "URDF file '" + file + "' does not exist" +
                (file != given ? " ('" + given + "' resolved against the config directory)" : ""));
   if (fs::is_directory(path, ec)) p.fail("urdf", "'" + file + "' is a directory, not a URDF file");
-  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(file);
-  if (!urdf || !urdf->getRoot())
-    p.fail("urdf", "malformed URDF file '" + file + "' (urdfdom could not parse it)");
+  urdf::ModelInterfaceSharedPtr urdf;
+  try {
+    urdf = readUrdf(file);
+  } catch (const Error& e) {
+    p.fail("urdf", e.what());
+  }
 
   const double degree = p.getString("angle_unit") == "deg" ? kDegree : 1.0;
   const std::string unit = p.getString("angle_unit");
@@ -290,10 +298,18 @@ solver: {plugin: ipopt}
 
 }  // namespace
 
+std::shared_ptr<urdf::ModelInterface> readUrdf(const std::string& path) {
+  const std::string text = readInputFile(path, "URDF file");
+  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(text);
+  if (!urdf || !urdf->getRoot())
+    throw ConfigError("malformed URDF file '" + path +
+                      "' (urdfdom could not parse it; its messages are printed above)");
+  return urdf;
+}
+
 std::vector<bool> prismaticJoints(const std::string& urdf_path,
                                   const std::vector<std::string>& joints) {
-  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_path);
-  if (!urdf) throw ConfigError("cannot read the URDF file '" + urdf_path + "'");
+  urdf::ModelInterfaceSharedPtr urdf = readUrdf(urdf_path);
   std::vector<bool> out;
   for (const auto& name : joints) {
     auto joint = urdf->getJoint(name);

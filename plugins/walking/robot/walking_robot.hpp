@@ -7,6 +7,10 @@
 #include "ocelot/plugin.hpp"
 #include "ocelot/walking/resources.hpp"
 
+namespace urdf {
+class ModelInterface;
+}
+
 namespace ocelot::walking {
 
 void registerUrdfRobot(PluginRegistrar& registrar);
@@ -18,6 +22,10 @@ std::shared_ptr<const RobotResource> robotResource(const BuildContext& ctx);
 
 // CoM height above the lowest contact point in the standing configuration [m].
 double standingComHeight(const RobotResource& robot);
+
+// The parsed URDF at `path`, read with readInputFile (regular files up to a size
+// limit). Throws Error naming the file when it cannot be read or parsed.
+std::shared_ptr<urdf::ModelInterface> readUrdf(const std::string& path);
 
 // Per joint of `joints`: whether the URDF makes it prismatic (its values are then
 // metres, not angles). Throws ConfigError naming the file if it cannot be read.

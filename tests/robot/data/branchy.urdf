@@ -38,7 +38,7 @@
     <inertial>
       <origin xyz="0.01 0.0 -0.12" rpy="0 0.4 0.2"/>
       <mass value="0.9"/>
-      <inertia ixx="0.006" ixy="-0.0001" ixz="0.0004" iyy="0.005" iyz="0.0" izz="0.001"/>
+      <inertia ixx="0.006" ixy="-0.0001" ixz="0.0004" iyy="0.005" iyz="0.0" izz="0.0015"/>
     </inertial>
   </link>
   <joint name="arm_2" type="revolute">

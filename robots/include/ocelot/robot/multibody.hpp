@@ -81,7 +81,8 @@ class Model {
   /// Joint position limits (radians or metres; +-infinity for continuous joints).
   const std::vector<double>& jointLowerLimits() const;
   const std::vector<double>& jointUpperLimits() const;
-  /// Joint velocity limits from the URDF (<limit velocity>; +infinity when absent or 0).
+  /// Joint velocity limits from the URDF (<limit velocity>, positive; +infinity for a continuous
+  /// joint without <limit>).
   const std::vector<double>& jointVelocityLimits() const;
 
   /// Every URDF link is a frame. Throws ModelError listing close matches if unknown.
@@ -102,11 +103,17 @@ class Model {
   std::unique_ptr<detail::ModelImpl> impl_;
 };
 
-/// Parses the URDF and builds the model. Throws ModelError for: a missing or malformed file; an
+/// Parses the URDF and builds the model. Throws ModelError for: a missing, malformed or
+/// non-regular file (read with ocelot::readInputFile: no device or fifo, a size limit); an
 /// unknown base link, joint or frame name (with close matches); a controlled joint that is
-/// fixed or of an unsupported type; a duplicate controlled joint; a locked position given for
-/// a controlled, fixed or unknown joint; an unsupported (floating/planar) joint anywhere in the
-/// tree; a zero total mass.
+/// fixed or of an unsupported type, or whose velocity or effort limit is not positive and
+/// finite, or whose position limits are not finite with lower <= upper; a duplicate controlled
+/// joint; a locked position given for a controlled, fixed or unknown joint; an unsupported
+/// (floating/planar) joint anywhere in the tree; a link with two parent joints, a joint from a
+/// link to itself, a link not connected to the base (a cycle), a tree deeper than 1000 links;
+/// an <inertial> whose mass is not positive and finite or whose inertia is not finite, positive
+/// definite and within the triangle inequality; a non-finite joint origin or axis; a zero
+/// total mass. A link without <inertial> is massless.
 std::shared_ptr<const Model> loadModel(const ModelOptions& options);
 
 /// Every cache of one evaluation for one Model. Allocates once here, never afterwards.
