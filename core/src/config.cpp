@@ -643,7 +643,11 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
   for (size_t i = 0; i < problem->components.size(); ++i) {
     const PluginEntry& e = entries[i].entry;
     try {
+      const size_t before = problem->layout.variables().size();
       problem->components[i]->declareVariables(problem->layout);
+      // Names of the plugin's variables end up in the output files.
+      for (size_t k = before; k < problem->layout.variables().size(); ++k)
+        checkOutputNames(problem->layout.variables()[k].spec);
     } catch (const ConfigError& err) {
       fail(c, e.node, err.what());
     }
@@ -928,23 +932,14 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
     if (m["apply_intervals"])
       s.mpc.apply_intervals =
           readInt(c, m["apply_intervals"], "mpc.apply_intervals", 1, problem->horizon.intervals);
-    if (m["max_iterations"]) {
+    if (m["max_iterations"])
       s.mpc.max_iterations =
-          readInt(c, m["max_iterations"], "mpc.max_iterations", 1, kMaxMpcIterations);
-    } else {
-      // The receding horizon runs duration / (apply_intervals dt) iterations (rounded).
-      const double step = s.mpc.apply_intervals * problem->horizon.dt;
-      const double iterations = s.mpc.duration / step;
-      if (!(iterations >= 0.5))
-        fail(c, m["duration"],
-             "mpc.duration: " + m["duration"].Scalar() +
-                 " s is less than half an MPC iteration (apply_intervals x dt = " +
-                 formatLimit(step) + " s), so no iteration would run");
-      if (iterations > kMaxMpcIterations)
-        fail(c, m["duration"],
-             "mpc.duration: " + m["duration"].Scalar() + " s makes " + formatLimit(iterations) +
-                 " MPC iterations of " + formatLimit(step) + " s, more than " +
-                 std::to_string(kMaxMpcIterations));
+          readInt(c, m["max_iterations"], "mpc.max_iterations", 1, MpcSettings::kMaxRunIterations);
+    // The driver checks the iteration count again; here the error gets the location.
+    try {
+      mpcIterationCount(s.mpc, problem->horizon.dt);
+    } catch (const ConfigError& err) {
+      fail(c, m["max_iterations"] ? m["max_iterations"] : m["duration"], err.what());
     }
     if (const YAML::Node a = m["accept_unconverged_violation"])
       s.mpc.accept_unconverged_violation =
@@ -953,7 +948,8 @@ Setup buildSetup(const Config& c, PluginRegistry& registry) {
       s.mpc.resume_unconverged = readFlag(c, r, "mpc: resume_unconverged");
     if (const YAML::Node f = m["feasible_iterate_after_failures"])
       s.mpc.feasible_iterate_after_failures =
-          readInt(c, f, "mpc.feasible_iterate_after_failures (0: never)", 0, kMaxMpcIterations);
+          readInt(c, f, "mpc.feasible_iterate_after_failures (0: never)", 0,
+                  MpcSettings::kMaxRunIterations);
     if (const YAML::Node r = m["first_plan_fallback"]) {
       const std::string value = r.IsScalar() ? r.Scalar() : "";
       using FirstPlan = MpcSettings::FirstPlanFallback;

@@ -36,6 +36,22 @@ bool isOutputName(const std::string& name) {
   return outputNameProblem(name).empty();
 }
 
+void checkOutputNames(const VariableSpec& spec) {
+  const std::string bad_name = outputNameProblem(spec.name);
+  if (!bad_name.empty())
+    throw ConfigError("plugin '" + spec.owner + "' declares a variable named '" +
+                      printableText(spec.name) + "': " + bad_name +
+                      " (variable names appear in the outputs: ASCII letters, digits, '_', '-' "
+                      "and '.', starting with a letter or '_')");
+  for (const auto& column : spec.columns) {
+    const std::string bad = outputNameProblem(column);
+    if (!bad.empty())
+      throw ConfigError("variable '" + spec.name + "' of plugin '" + spec.owner +
+                        "' has a column named '" + printableText(column) + "': " + bad +
+                        " (column names appear in trajectory.csv)");
+  }
+}
+
 const char* variableKindName(VariableKind kind) {
   switch (kind) {
     case VariableKind::State:
@@ -69,12 +85,6 @@ void VariableLayout::declare(VariableSpec spec) {
   if (finalized_) throw Error("variable '" + spec.name + "' declared after the layout was fixed");
   if (spec.name.empty())
     throw ConfigError("plugin '" + spec.owner + "' declares a variable with no name");
-  const std::string bad_name = outputNameProblem(spec.name);
-  if (!bad_name.empty())
-    throw ConfigError("plugin '" + spec.owner + "' declares a variable named '" +
-                      printableText(spec.name) + "': " + bad_name +
-                      " (variable names appear in the outputs: ASCII letters, digits, '_', '-' "
-                      "and '.', starting with a letter or '_')");
   if (spec.size <= 0 || spec.size > kMaxVariableSize)
     throw ConfigError("variable '" + spec.name + "' of plugin '" + spec.owner + "' has size " +
                       std::to_string(spec.size) + "; expected 1 to " +
@@ -101,13 +111,6 @@ void VariableLayout::declare(VariableSpec spec) {
   if (!spec.columns.empty() && static_cast<int>(spec.columns.size()) != spec.size)
     throw ConfigError("variable '" + spec.name + "': " + std::to_string(spec.columns.size()) +
                       " column names for size " + std::to_string(spec.size));
-  for (const auto& column : spec.columns) {
-    const std::string bad = outputNameProblem(column);
-    if (!bad.empty())
-      throw ConfigError("variable '" + spec.name + "' of plugin '" + spec.owner +
-                        "' has a column named '" + printableText(column) + "': " + bad +
-                        " (column names appear in trajectory.csv)");
-  }
   index_[spec.name] = variables_.size();
   VariableInfo info;
   info.spec = std::move(spec);

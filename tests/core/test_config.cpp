@@ -247,8 +247,8 @@ TEST(ConfigValues, SizesTimesAndCountsHaveStatedLimits) {
        {"test.yaml:13:", "size", "from 1 to 1000"}},
       {mpc + "1e12}\n", {"test.yaml:12:", "mpc.duration", "<= 1e+09"}},
       {mpc + ".inf}\n", {"mpc.duration", "not a finite number"}},
-      {mpc + "107374182.4}\n", {"mpc.duration", "MPC iterations", "more than 10000000"}},
-      {mpc + "0.01}\n", {"mpc.duration", "no iteration would run"}},
+      {mpc + "107374182.4}\n", {"test.yaml:12:", "mpc: duration", "more than the limit"}},
+      {mpc + "0.01}\n", {"test.yaml:12:", "mpc: duration", "gives no iteration"}},
       {mpc + "1, max_iterations: 0}\n", {"mpc.max_iterations", "from 1 to"}},
       {mpc + "1, apply_intervals: 11}\n", {"mpc.apply_intervals", "from 1 to 10"}},
       {baseWith("intervals: 10, final_time: 1.0", "intervals: 10000, final_time: 1.0") +
@@ -277,11 +277,11 @@ TEST(ConfigValues, PluginDeclaredSizesAndNamesAreChecked) {
   for (int i = 0; i < 10; ++i) layout.declare(spec("v" + std::to_string(i), 1000));
   expectErrorContaining<ConfigError>([&] { layout.declare(spec("one_more", 1)); },
                                      {"'one_more'", "knot vector 10001 values long"});
-  expectErrorContaining<ConfigError>([&] { VariableLayout().declare(spec("z,y", 1)); },
+  expectErrorContaining<ConfigError>([&] { checkOutputNames(spec("z,y", 1)); },
                                      {"plugin 'some_plugin'", "named 'z,y'", "','"});
   VariableSpec v = spec("ok", 1);
   v.columns = {"a\nb"};
-  expectErrorContaining<ConfigError>([&] { VariableLayout().declare(v); },
+  expectErrorContaining<ConfigError>([&] { checkOutputNames(v); },
                                      {"column named 'a\\x0ab'", "byte 0x0a"});
 }
 

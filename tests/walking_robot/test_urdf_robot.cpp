@@ -228,6 +228,25 @@ TEST(UrdfRobotErrors, BothFeetOnOneFrame) {
       {"key 'feet'", "feet 'left' and 'right' are both on frame 'l_sole'"});
 }
 
+// A URDF joint name becomes a trajectory.csv column (joint.<name>): one with a comma would
+// break the header.
+TEST(UrdfRobotErrors, JointNamesThatCannotBeColumnsAreRefused) {
+  std::ifstream in(lynxPath());
+  std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (size_t at = urdf.find("\"l_knee\""); at != std::string::npos;
+       at = urdf.find("\"l_knee\"", at))
+    urdf.replace(at, 8, "\"l,knee\"");
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("ocelot_w1_comma_" + std::to_string(getpid()) + ".urdf"))
+                               .string();
+  std::ofstream(path) << urdf;
+  std::string robot = lynxWith("$DATA/robots/lynx/model.urdf", path);
+  for (size_t at = robot.find("l_knee"); at != std::string::npos; at = robot.find("l_knee", at))
+    robot.replace(at, 6, "\"l,knee\"");
+  expectErrorContaining<ConfigError>([&] { buildRobot(robot); },
+                                     {"floating_base", "column named 'joint.l,knee'", "','"});
+}
+
 TEST(UrdfRobotErrors, UnknownJointAndBaseLink) {
   expectErrorContaining<ConfigError>([] { buildRobot(lynxWith("torso_roll,", "torso_rol,")); },
                                      {"key 'joints'", "unknown joint 'torso_rol'", "torso_roll"});

@@ -15,12 +15,12 @@ namespace ocelot {
 
 // Limits of the core's sections: a config beyond them is refused at load time, so
 // that sizes, times and iteration counts stay far from overflow and from
-// allocations that cannot succeed (per-variable sizes: variables.hpp).
+// allocations that cannot succeed (per-variable sizes: variables.hpp; MPC
+// iterations: MpcSettings::kMaxRunIterations).
 constexpr int kMaxIntervals = 10000;  // horizon.intervals
 constexpr double kMaxTime = 1e9;      // [s] horizon dt, final_time, |start_time|, mpc.duration
 constexpr long long kMaxNlpVariables = 10000000;  // knots x knot-vector size
-constexpr int kMaxMpcIterations = 10000000;   // mpc.max_iterations, duration / (apply_intervals dt)
-constexpr long long kMaxYamlNodes = 1000000;  // nodes of a config, aliases expanded
+constexpr long long kMaxYamlNodes = 1000000;      // nodes of a config, aliases expanded
 
 struct Config {
   YAML::Node root;

@@ -34,6 +34,11 @@ bool isOutputName(const std::string& name);
 // Why `name` is not an output name, e.g. "'z,y' has the character ','"; empty if it is one.
 std::string outputNameProblem(const std::string& name);
 
+struct VariableSpec;
+// Throws ConfigError naming the variable's plugin unless its name and explicit
+// column names are output names (buildSetup checks every declared variable).
+void checkOutputNames(const VariableSpec& spec);
+
 struct VariableSpec {
   std::string name;
   VariableKind kind = VariableKind::State;
@@ -57,8 +62,8 @@ struct VariableInfo {
 
 class VariableLayout {
  public:
-  // Throws ConfigError if a name is declared twice (naming both owners), is not an
-  // output name (nor a column), or the sizes pass kMaxVariableSize / kMaxKnotSize.
+  // Throws ConfigError if a name is declared twice (naming both owners) or the
+  // sizes pass kMaxVariableSize / kMaxKnotSize.
   void declare(VariableSpec spec);
   // Assigns offsets; after this no more declarations.
   void finalize();
