@@ -7,6 +7,7 @@ packages=(
   coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libsundials-dev
   liburdfdom-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev nlohmann-json3-dev
+  libtbb-dev
   gnuplot-nox
   chromium
   libopenblas0-serial

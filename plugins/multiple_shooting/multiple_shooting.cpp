@@ -4,9 +4,14 @@
 //
 // NLP variables: [x_0 u_0 | x_1 u_1 | ... | x_N u_N | p]. Constraint rows:
 // the initial-state rows, then per knot k the defect of interval k-1 (k > 0)
-// followed by the path constraints at k. The Jacobian and the Hessian of the
-// Lagrangian are assembled from the plugins' sparse blocks through index maps
-// computed once; evaluation does not allocate.
+// followed by the path constraints at k; stageStructure() says so. The Jacobian and the Hessian of
+// the Lagrangian are assembled from the plugins' sparse blocks through index maps computed once;
+// evaluation does not allocate. With several evaluation threads the knots are evaluated in parallel
+// (oneTBB) into their own buffers and summed in a fixed order, so the values do not depend on the
+// thread count.
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -68,7 +73,20 @@ class MultipleShootingNlp final : public TranscribedNlp {
     structure_.hess_cols = hidx_.cols;
     hess_values_.assign(hidx_.rows.size(), 0.0);
     z_.assign(L.knotSize(), 0.0);
-    w_.assign(P.integrator->intervalLayout().size(), 0.0);
+    interval_work_.resize(N_);
+    for (IntervalWork& iw : interval_work_) {
+      iw.w.assign(P.integrator->intervalLayout().size(), 0.0);
+      iw.jac.assign(P.integrator->defectJacobianSparsity().nnz(), 0.0);
+      iw.hes.assign(
+          P.integrator->providesExactHessian() ? P.integrator->defectHessianSparsity().nnz() : 0,
+          0.0);
+    }
+    knot_cons_.resize(K_);
+    for (size_t t = 0; t < cons_.size(); ++t) {
+      cons_[t].active.assign(cons_[t].knots.size(), 0);
+      for (size_t j = 0; j < cons_[t].knots.size(); ++j)
+        knot_cons_[cons_[t].knots[j]].push_back({static_cast<int>(t), static_cast<int>(j)});
+    }
     g_work_.assign(structure_.num_constraints, 0.0);
   }
 
@@ -88,14 +106,21 @@ class MultipleShootingNlp final : public TranscribedNlp {
   bool hasExactHessian() const override { return problem_->integrator->providesExactHessian(); }
 
   bool objective(const double* x, double& f) override {
+    refreshContexts();
+    forEachKnot([&](int k) {
+      for (auto& c : costs_) {
+        if (c.quad[k] == 0.0) continue;
+        auto& d = c.data[k];
+        gatherKnot(x, k, c.bound, d.z.data());
+        c.bound.function->evaluate(d.z.data(), ctx_[k], d.data.get(), d.out.data());
+      }
+    });
+    // Summed in a fixed order, whatever the thread count.
     f = 0.0;
     for (auto& c : costs_) {
       for (int k = 0; k < K_; ++k) {
         const double q = c.quad[k];
         if (q == 0.0) continue;
-        gatherKnot(x, k, c.bound, c.data[k].z.data());
-        c.bound.function->evaluate(c.data[k].z.data(), ctx(k), c.data[k].data.get(),
-                                   c.data[k].out.data());
         const double v = c.data[k].out[0];
         if (!std::isfinite(v)) return fault("cost", c.owner, c.bound, k, 0);
         f += (c.mayer ? q : q * step(x)) * weightAt(c, k) * v;
@@ -105,6 +130,17 @@ class MultipleShootingNlp final : public TranscribedNlp {
   }
 
   bool gradient(const double* x, double* grad) override {
+    refreshContexts();
+    forEachKnot([&](int k) {
+      for (auto& c : costs_) {
+        if (c.quad[k] == 0.0) continue;
+        auto& d = c.data[k];
+        gatherKnot(x, k, c.bound, d.z.data());
+        c.bound.function->jacobian(d.z.data(), ctx_[k], d.data.get(), d.jac.data());
+        if (tf_index_ >= 0 && !c.mayer)
+          c.bound.function->evaluate(d.z.data(), ctx_[k], d.data.get(), d.out.data());
+      }
+    });
     std::fill(grad, grad + n_, 0.0);
     const double h = step(x);
     for (auto& c : costs_) {
@@ -113,69 +149,76 @@ class MultipleShootingNlp final : public TranscribedNlp {
         const double q = c.quad[k];
         if (q == 0.0) continue;
         auto& d = c.data[k];
-        gatherKnot(x, k, c.bound, d.z.data());
-        c.bound.function->jacobian(d.z.data(), ctx(k), d.data.get(), d.jac.data());
         const double scale = c.mayer ? q * weightAt(c, k) : q * h * weightAt(c, k);
         for (int e = 0; e < J.nnz(); ++e) {
           if (!std::isfinite(d.jac[e])) return fault("cost gradient", c.owner, c.bound, k, 0);
           grad[knotToNlp(k, c.bound.input_index[J.cols[e]])] += scale * d.jac[e];
         }
-        if (tf_index_ >= 0 && !c.mayer) {
-          c.bound.function->evaluate(d.z.data(), ctx(k), d.data.get(), d.out.data());
-          grad[tf_index_] += q * weightAt(c, k) * d.out[0] / N_;
-        }
+        if (tf_index_ >= 0 && !c.mayer) grad[tf_index_] += q * weightAt(c, k) * d.out[0] / N_;
       }
     }
     return true;
   }
 
   bool constraints(const double* x, double* g) override {
+    refreshContexts();
     for (size_t r = 0; r < init_states_.size(); ++r) g[r] = x[init_states_[r]];
-    for (int k = 0; k < N_; ++k) {
-      auto& d = *interval_data_[k];
-      gatherInterval(x, k);
-      problem_->integrator->defect(w_.data(), ictx(k), d, g + defect_row_[k]);
+    forEachKnot([&](int k) {
+      if (k < N_) {
+        IntervalWork& iw = interval_work_[k];
+        gatherInterval(x, k, iw.w);
+        problem_->integrator->defect(iw.w.data(), ictx_[k], *interval_data_[k], g + defect_row_[k]);
+      }
+      for (const auto& [t, j] : knot_cons_[k]) {
+        auto& c = cons_[t];
+        auto& d = c.data[j];
+        gatherKnot(x, k, c.bound, d.z.data());
+        c.bound.function->evaluate(d.z.data(), ctx_[k], d.data.get(), g + c.rows[j]);
+      }
+    });
+    for (int k = 0; k < N_; ++k)
       for (int i = 0; i < nx_; ++i)
         if (!std::isfinite(g[defect_row_[k] + i])) {
           error_ = "integrator defect of interval " + std::to_string(k) + " is not finite at " +
                    problem_->dynamics->rowName(i);
           return false;
         }
-    }
-    for (auto& c : cons_) {
-      for (size_t j = 0; j < c.knots.size(); ++j) {
-        const int k = c.knots[j];
-        auto& d = c.data[j];
-        gatherKnot(x, k, c.bound, d.z.data());
-        c.bound.function->evaluate(d.z.data(), ctx(k), d.data.get(), g + c.rows[j]);
+    for (auto& c : cons_)
+      for (size_t j = 0; j < c.knots.size(); ++j)
         for (int r = 0; r < c.m; ++r)
-          if (!std::isfinite(g[c.rows[j] + r])) return fault("constraint", c.owner, c.bound, k, r);
-      }
-    }
+          if (!std::isfinite(g[c.rows[j] + r]))
+            return fault("constraint", c.owner, c.bound, c.knots[j], r);
     return true;
   }
 
   bool jacobian(const double* x, double* values) override {
+    refreshContexts();
     // Values go to the offsets recorded when the pattern was laid out knot by knot.
     for (size_t r = 0; r < init_states_.size(); ++r) values[r] = 1.0;
     const double inv_n = 1.0 / N_;
-    for (int k = 0; k < N_; ++k) {
-      gatherInterval(x, k);
-      problem_->integrator->defectJacobian(w_.data(), ictx(k), *interval_data_[k],
-                                           defect_jac_.data());
-      double* v = values + defect_jac_offset_[k];
-      for (size_t e = 0; e < defect_jac_keep_.size(); ++e) {
-        const double val = defect_jac_[defect_jac_keep_[e]];
-        v[e] = defect_jac_is_h_[e] ? val * inv_n : val;
+    forEachKnot([&](int k) {
+      if (k < N_) {
+        IntervalWork& iw = interval_work_[k];
+        gatherInterval(x, k, iw.w);
+        problem_->integrator->defectJacobian(iw.w.data(), ictx_[k], *interval_data_[k],
+                                             iw.jac.data());
+        double* v = values + defect_jac_offset_[k];
+        for (size_t e = 0; e < defect_jac_keep_.size(); ++e) {
+          const double val = iw.jac[defect_jac_keep_[e]];
+          v[e] = defect_jac_is_h_[e] ? val * inv_n : val;
+        }
       }
-    }
+      for (const auto& [t, j] : knot_cons_[k]) {
+        auto& c = cons_[t];
+        auto& d = c.data[j];
+        gatherKnot(x, k, c.bound, d.z.data());
+        c.bound.function->jacobian(d.z.data(), ctx_[k], d.data.get(), values + c.jac_offset[j]);
+      }
+    });
     for (auto& c : cons_) {
       const int nnz = c.bound.function->jacobianSparsity().nnz();
       for (size_t j = 0; j < c.knots.size(); ++j) {
-        auto& d = c.data[j];
-        double* v = values + c.jac_offset[j];
-        gatherKnot(x, c.knots[j], c.bound, d.z.data());
-        c.bound.function->jacobian(d.z.data(), ctx(c.knots[j]), d.data.get(), v);
+        const double* v = values + c.jac_offset[j];
         for (int e = 0; e < nnz; ++e)
           if (!std::isfinite(v[e]))
             return fault("constraint Jacobian", c.owner, c.bound, c.knots[j], 0);
@@ -185,54 +228,70 @@ class MultipleShootingNlp final : public TranscribedNlp {
   }
 
   bool hessian(const double* x, double obj_factor, const double* lambda, double* values) override {
-    std::fill(values, values + hidx_.rows.size(), 0.0);
+    refreshContexts();
     const double h = step(x);
     const double inv_n = 1.0 / N_;
-    // Defects.
+    // Each knot's blocks into their own buffers; then added in a fixed order.
+    forEachKnot([&](int k) {
+      if (k < N_) {
+        IntervalWork& iw = interval_work_[k];
+        gatherInterval(x, k, iw.w);
+        problem_->integrator->defectHessian(iw.w.data(), ictx_[k], *interval_data_[k],
+                                            lambda + defect_row_[k], iw.hes.data());
+      }
+      for (const auto& [t, j] : knot_cons_[k]) {
+        auto& c = cons_[t];
+        auto& d = c.data[j];
+        c.active[j] = false;
+        for (int r = 0; r < c.m; ++r) c.active[j] = c.active[j] || lambda[c.rows[j] + r] != 0.0;
+        if (!c.active[j] || c.hes_map[j].empty()) continue;
+        gatherKnot(x, k, c.bound, d.z.data());
+        c.bound.function->hessian(d.z.data(), ctx_[k], d.data.get(), lambda + c.rows[j],
+                                  d.hes.data());
+      }
+      if (obj_factor == 0.0) return;
+      for (auto& c : costs_) {
+        const double q = c.quad[k];
+        if (q == 0.0) continue;
+        auto& d = c.data[k];
+        gatherKnot(x, k, c.bound, d.z.data());
+        const double scale = obj_factor * (c.mayer ? q : q * h) * weightAt(c, k);
+        if (!c.hes_map[k].empty()) {
+          d.weights[0] = scale;
+          c.bound.function->hessian(d.z.data(), ctx_[k], d.data.get(), d.weights.data(),
+                                    d.hes.data());
+        }
+        if (tf_index_ >= 0 && !c.mayer)
+          c.bound.function->jacobian(d.z.data(), ctx_[k], d.data.get(), d.jac.data());
+      }
+    });
+    std::fill(values, values + hidx_.rows.size(), 0.0);
     for (int k = 0; k < N_; ++k) {
-      gatherInterval(x, k);
-      problem_->integrator->defectHessian(w_.data(), ictx(k), *interval_data_[k],
-                                          lambda + defect_row_[k], defect_hes_.data());
       const auto& map = defect_hes_map_[k];
+      const std::vector<double>& hes = interval_work_[k].hes;
       for (size_t e = 0; e < map.size(); ++e)
-        if (map[e] >= 0) values[map[e]] += defect_hes_[e] * defect_hes_scale_[e];
+        if (map[e] >= 0) values[map[e]] += hes[e] * defect_hes_scale_[e];
     }
-    (void)inv_n;
-    // Path constraints.
     for (auto& c : cons_) {
       for (size_t j = 0; j < c.knots.size(); ++j) {
-        auto& d = c.data[j];
-        bool any = false;
-        for (int r = 0; r < c.m; ++r) any = any || lambda[c.rows[j] + r] != 0.0;
-        if (!any || c.hes_map[j].empty()) continue;
-        gatherKnot(x, c.knots[j], c.bound, d.z.data());
-        c.bound.function->hessian(d.z.data(), ctx(c.knots[j]), d.data.get(), lambda + c.rows[j],
-                                  d.hes.data());
+        if (!c.active[j] || c.hes_map[j].empty()) continue;
         const auto& map = c.hes_map[j];
-        for (size_t e = 0; e < map.size(); ++e) values[map[e]] += d.hes[e];
+        for (size_t e = 0; e < map.size(); ++e) values[map[e]] += c.data[j].hes[e];
       }
     }
-    // Costs.
     if (obj_factor != 0.0) {
       for (auto& c : costs_) {
         const Sparsity& J = c.bound.function->jacobianSparsity();
         for (int k = 0; k < K_; ++k) {
-          const double q = c.quad[k];
-          if (q == 0.0) continue;
+          if (c.quad[k] == 0.0) continue;
           auto& d = c.data[k];
-          gatherKnot(x, k, c.bound, d.z.data());
-          const double scale = obj_factor * (c.mayer ? q : q * h) * weightAt(c, k);
           if (!c.hes_map[k].empty()) {
-            d.weights[0] = scale;
-            c.bound.function->hessian(d.z.data(), ctx(k), d.data.get(), d.weights.data(),
-                                      d.hes.data());
             const auto& map = c.hes_map[k];
             for (size_t e = 0; e < map.size(); ++e) values[map[e]] += d.hes[e];
           }
           if (tf_index_ >= 0 && !c.mayer) {
             // d^2/dT dz of q (T/N) w L(z): q w grad L / N.
-            c.bound.function->jacobian(d.z.data(), ctx(k), d.data.get(), d.jac.data());
-            const double s = obj_factor * q * weightAt(c, k) * inv_n;
+            const double s = obj_factor * c.quad[k] * weightAt(c, k) * inv_n;
             for (int e = 0; e < J.nnz(); ++e) values[c.tf_map[k][e]] += s * d.jac[e];
           }
         }
@@ -245,6 +304,14 @@ class MultipleShootingNlp final : public TranscribedNlp {
         return false;
       }
     return true;
+  }
+
+  void setEvaluationThreads(int threads) override {
+    threads = std::max(1, threads);
+    if (threads == threads_) return;
+    threads_ = threads;
+    arena_.reset();
+    if (threads > 1) arena_ = std::make_unique<tbb::task_arena>(threads);
   }
 
   std::string variableName(int i) const override {
@@ -273,6 +340,7 @@ class MultipleShootingNlp final : public TranscribedNlp {
   }
 
   const std::string& lastError() const override { return error_; }
+  const StageStructure* stageStructure() const override { return &stages_; }
 
   // ---- TranscribedNlp ---------------------------------------------------------------------
   const OcpProblem& problem() const override { return *problem_; }
@@ -397,6 +465,7 @@ class MultipleShootingNlp final : public TranscribedNlp {
     std::vector<int> jac_offset;  // first Jacobian value per selected knot
     std::vector<BoundFunctionData> data;
     std::vector<std::vector<int>> hes_map;
+    std::vector<char> active;  // per selected knot: a nonzero multiplier (Hessian)
   };
   struct CostBlock {
     std::string owner;
@@ -443,29 +512,37 @@ class MultipleShootingNlp final : public TranscribedNlp {
   double stepGuess() const {
     return tf_index_ >= 0 ? guess_[tf_index_] / N_ : problem_->horizon.dt;
   }
-  const KnotContext& ctx(int k) {
-    KnotContext& c = ctx_[k];
+  // Knot times follow the start time; refreshed before each evaluation so that
+  // the per-knot work only reads them.
+  void refreshContexts() {
     const double h = problem_->horizon.dt;
-    c.t_rel = k * h;
-    c.t = t0_ + c.t_rel;
-    return c;
+    for (int k = 0; k < K_; ++k) {
+      ctx_[k].t_rel = k * h;
+      ctx_[k].t = t0_ + ctx_[k].t_rel;
+    }
+    for (int k = 0; k < N_; ++k) {
+      ictx_[k].start = ctx_[k];
+      ictx_[k].end = ctx_[k + 1];
+    }
   }
-  const IntervalContext& ictx(int k) {
-    IntervalContext& c = ictx_[k];
-    c.start = ctx(k);
-    c.end = ctx(k + 1);
-    return c;
+  // body(k) for every knot; on the arena's threads when there are several.
+  template <class F>
+  void forEachKnot(F&& body) {
+    if (arena_)
+      arena_->execute([&] { tbb::parallel_for(0, K_, [&](int k) { body(k); }); });
+    else
+      for (int k = 0; k < K_; ++k) body(k);
   }
   double weightAt(const CostBlock& c, int k) const { return c.weight.at(k * problem_->horizon.dt); }
 
   void gatherKnot(const double* x, int k, const BoundFunction& b, double* zl) {
     for (size_t i = 0; i < b.input_index.size(); ++i) zl[i] = x[knotToNlp(k, b.input_index[i])];
   }
-  void gatherInterval(const double* x, int k) {
+  void gatherInterval(const double* x, int k, std::vector<double>& w) const {
     // w = [x0 u0 x1 u1 p h]
-    std::copy(x + k * stride_, x + (k + 2) * stride_, w_.begin());
-    std::copy(x + K_ * stride_, x + n_, w_.begin() + 2 * stride_);
-    w_.back() = step(x);
+    std::copy(x + k * stride_, x + (k + 2) * stride_, w.begin());
+    std::copy(x + K_ * stride_, x + n_, w.begin() + 2 * stride_);
+    w.back() = step(x);
   }
   bool fault(const char* what, const std::string& owner, const BoundFunction& b, int k, int row) {
     error_ = std::string(what) + " of plugin '" + owner + "' (" + b.function->name() +
@@ -538,7 +615,6 @@ class MultipleShootingNlp final : public TranscribedNlp {
       defect_jac_keep_.push_back(e);
       defect_jac_is_h_.push_back(on_h);
     }
-    defect_jac_.assign(DJ.nnz(), 0.0);
     auto wToNlp = [&](int k, int c) -> int {
       if (c < IL.x1()) return k * stride_ + c;                   // x0, u0
       if (c < IL.p()) return (k + 1) * stride_ + (c - IL.x1());  // x1, u1
@@ -584,6 +660,7 @@ class MultipleShootingNlp final : public TranscribedNlp {
         }
         interval_data_.push_back(integ.createData());
       }
+      const int path_begin = static_cast<int>(row_info_.size());
       for (size_t t = 0; t < cons_.size(); ++t) {
         ConstraintBlock& b = cons_[t];
         const ConstraintTerm& term = P.constraints[t].term;
@@ -615,12 +692,19 @@ class MultipleShootingNlp final : public TranscribedNlp {
         }
         b.data.emplace_back(b.bound);
       }
+      StageStructure::Knot& knot = stages_.knots.emplace_back();
+      knot.state = {k * stride_, nx_};
+      knot.control = {k * stride_ + nx_, nu_};
+      knot.path_rows = {path_begin, static_cast<int>(row_info_.size()) - path_begin};
     }
+    for (int k = 0; k < N_; ++k) stages_.intervals.push_back({{defect_row_[k], nx_}});
+    for (int i = 0; i < np_; ++i) stages_.parameters.push_back(K_ * stride_ + i);
+    for (size_t r = 0; r < init_states_.size(); ++r)
+      stages_.initial_state_rows.push_back({static_cast<int>(r), init_states_[r]});
     structure_.num_variables = n_;
     structure_.num_constraints = static_cast<int>(row_info_.size());
     // Hessian maps: defects per interval, constraints per knot.
     const Sparsity& DH = integ.providesExactHessian() ? integ.defectHessianSparsity() : empty_;
-    defect_hes_.assign(DH.nnz(), 0.0);
     defect_hes_scale_.assign(DH.nnz(), 1.0);
     defect_hes_map_.assign(N_, std::vector<int>(DH.nnz(), -1));
     for (int k = 0; k < N_; ++k)
@@ -689,6 +773,7 @@ class MultipleShootingNlp final : public TranscribedNlp {
   std::vector<double> x0_hat_;
   std::vector<int> init_states_;
   NlpStructure structure_;
+  StageStructure stages_;
   std::vector<double> x_lower_, x_upper_, g_lower_, g_upper_, guess_;
   std::vector<RowInfo> row_info_;
   std::vector<std::vector<int>> slot_rows_;
@@ -697,12 +782,21 @@ class MultipleShootingNlp final : public TranscribedNlp {
   std::vector<std::unique_ptr<IntegratorData>> interval_data_;
   std::vector<int> defect_jac_keep_;
   std::vector<char> defect_jac_is_h_;
-  std::vector<double> defect_jac_, defect_hes_, defect_hes_scale_;
+  std::vector<double> defect_hes_scale_;
   std::vector<std::vector<int>> defect_hes_map_;
   std::vector<ConstraintBlock> cons_;
   std::vector<CostBlock> costs_;
   HessianIndex hidx_;
-  std::vector<double> hess_values_, z_, w_, g_work_;
+  // Per interval: its vector w and its defect's derivative values.
+  struct IntervalWork {
+    std::vector<double> w, jac, hes;
+  };
+  std::vector<IntervalWork> interval_work_;
+  // Per knot: the (constraint block, selected-knot index) pairs evaluated there.
+  std::vector<std::vector<std::pair<int, int>>> knot_cons_;
+  int threads_ = 1;
+  std::unique_ptr<tbb::task_arena> arena_;
+  std::vector<double> hess_values_, z_, g_work_;
   std::vector<KnotContext> ctx_;
   std::vector<IntervalContext> ictx_;
   Sparsity empty_;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "ocelot/config.hpp"
+#include "ocelot/error.hpp"
 #include "test_support.hpp"
 
 using namespace ocelot;
@@ -65,7 +66,16 @@ ExampleRun solve(const std::string& file, const Case& c, int intervals) {
   }
   // Euler holds u0 over the interval: sum the cost with the matching rule.
   if (c.integrator == "euler") applyOverride(config, "transcription.quadrature=left_rectangle");
-  run.setup = buildSetup(config, registry());
+  try {
+    run.setup = buildSetup(config, registry());
+  } catch (const ConfigError& e) {
+    // The core refuses an exact-Hessian-only solver with an integrator that has
+    // none (cvodes), explaining why: nothing to solve.
+    if (std::string(e.what()).find("provides no second derivatives") == std::string::npos) throw;
+    run.skipped = true;
+    run.why = e.what();
+    return run;
+  }
   run.nlp = run.setup.transcription->transcribe(run.setup.problem);
   const auto cap = run.setup.solver->capabilities();
   if (cap.max_variables >= 0 && run.nlp->structure().num_variables > cap.max_variables) {

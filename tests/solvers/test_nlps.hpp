@@ -38,6 +38,12 @@ class TestNlp : public SparseNlp {
     g_upper.assign(m, kInfinity);
     x0.assign(n, 0.0);
     if (dense_hessian) hess_dense_.resize(static_cast<size_t>(n) * n);
+    // One knot, every variable a control and every row a path row: the trivial
+    // stage structure, so structure-exploiting solvers run the same suite.
+    StageStructure::Knot knot;
+    knot.control = {0, n};
+    knot.path_rows = {0, m};
+    stages_.knots.push_back(knot);
   }
 
   // Known solution.
@@ -47,6 +53,8 @@ class TestNlp : public SparseNlp {
   std::vector<double> x_lower, x_upper, g_lower, g_upper, x0;
   // Whether hessian() may be used (false: an NLP without second derivatives).
   bool exact_hessian = true;
+  // Whether stageStructure() offers the trivial one-knot structure.
+  bool offers_stage_structure = true;
   // Evaluation counters.
   int objective_calls = 0, hessian_calls = 0;
   // Called at each objective evaluation (with its count), e.g. to request a stop.
@@ -97,6 +105,9 @@ class TestNlp : public SparseNlp {
   std::string variableName(int i) const override { return name_ + " x[" + std::to_string(i) + "]"; }
   std::string constraintName(int j) const override { return name_ + " row " + std::to_string(j); }
   const std::string& lastError() const override { return error_; }
+  const StageStructure* stageStructure() const override {
+    return offers_stage_structure ? &stages_ : nullptr;
+  }
 
  protected:
   virtual double evalF(const double* x) const = 0;
@@ -120,6 +131,7 @@ class TestNlp : public SparseNlp {
 
   std::string name_;
   NlpStructure s_;
+  StageStructure stages_;
   std::string error_;
   std::vector<double> hess_dense_;
 };

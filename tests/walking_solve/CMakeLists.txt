@@ -1,7 +1,8 @@
 # Integration tests that solve the walking problem of the paper on the bundled lynx
 # humanoid and check the plan against the issue's physical conditions. Each is a
 # real Ipopt solve of one to a few minutes: labelled `slow`.
-add_executable(walking_solve_tests test_first_horizon.cpp test_mpc_walk.cpp)
+add_executable(walking_solve_tests test_first_horizon.cpp test_mpc_walk.cpp
+                                   test_parallel_evaluation.cpp)
 target_link_libraries(walking_solve_tests PRIVATE ocelot_core ocelot_walking GTest::gtest_main)
 target_compile_definitions(walking_solve_tests PRIVATE OCELOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   OCELOT_CLI="$<TARGET_FILE:ocelot_cli>")

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "ocelot/stage_structure.hpp"
+
 namespace ocelot {
 
 struct NlpStructure {
@@ -37,6 +39,13 @@ class SparseNlp {
   virtual std::string variableName(int i) const = 0;
   virtual std::string constraintName(int j) const = 0;
   virtual const std::string& lastError() const = 0;
+
+  // The stage structure of an optimal-control NLP, or null when it has none
+  // (structure-exploiting solvers refuse such an NLP).
+  virtual const StageStructure* stageStructure() const { return nullptr; }
+  // Evaluations may use up to `threads` threads (knots in parallel). The values
+  // do not depend on the count: the NLP sums in a fixed order.
+  virtual void setEvaluationThreads(int threads) { (void)threads; }
 };
 
 }  // namespace ocelot

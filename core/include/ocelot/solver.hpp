@@ -15,6 +15,15 @@ struct SolverCapabilities {
   bool uses_exact_hessian = true;  // with the current options
   bool warm_start_multipliers = true;
   int max_variables = -1;  // -1: no limit
+  // The solver needs the NLP's stage structure (SparseNlp::stageStructure()).
+  bool needs_stage_structure = false;
+};
+
+// A constraint row that a solver softened (an elastic path row) and that is
+// still violated at the returned point, by `violation` (in the row's units).
+struct SoftenedRow {
+  int row = 0;
+  double violation = 0.0;
 };
 
 // A primal-dual point, for warm starts and results.
@@ -52,6 +61,10 @@ struct SolveResult {
   // Time in factorisations and solves of the linear (KKT) systems; negative when
   // the solver does not report it.
   double linear_solver_time_s = -1.0;
+  // Floating-point operations of the factorisations; negative when unknown.
+  double linear_solver_flops = -1.0;
+  // Rows the solver softened that are violated at the solution, largest first.
+  std::vector<SoftenedRow> softened_rows;
   // The last iterate whose constraint violation was within the solver's
   // feasibility tolerance (empty when none was, or the solver does not track
   // it). A solve stopped by its limit may still offer a feasible plan.

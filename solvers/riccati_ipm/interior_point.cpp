@@ -1,0 +1,1078 @@
+#include "interior_point.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <limits>
+
+#include "ocelot/error.hpp"
+#include "riccati_kkt.hpp"
+#include "stage_layout.hpp"
+
+namespace ocelot::riccati {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Filter line search constants (Wachter and Biegler 2006, Ipopt's defaults).
+constexpr double kGammaTheta = 1e-5, kGammaPhi = 1e-8, kDelta = 1.0, kSTheta = 1.1, kSPhi = 2.3,
+                 kEta = 1e-4, kAlphaMinFactor = 0.05, kKappaSoc = 0.99, kKappaSigma = 1e10,
+                 kScaleMax = 100.0;
+
+// The row types after classification of the NLP's bounds.
+enum class Row : unsigned char {
+  Hard,         // initial state, defect, hard path equality: c = target
+  Elastic,      // path equality with elastic variables: c - target + t_l - t_u = 0
+  Inequality,   // c - s = 0, s in [s_l, s_u]
+  ElasticIneq,  // c - s + t_l - t_u = 0
+  Inactive,     // no bounds: not a constraint
+};
+
+}  // namespace
+
+class InteriorPoint::Run {
+ public:
+  explicit Run(SparseNlp& nlp) : nlp_(nlp), layout_(nlp), kkt_(layout_) {
+    const NlpStructure& s = nlp.structure();
+    n_ = s.num_variables;
+    m_ = s.num_constraints;
+    jac_rows_ = s.jac_rows;
+    jac_cols_ = s.jac_cols;
+    hess_rows_ = s.hess_rows;
+    hess_cols_ = s.hess_cols;
+    const auto vec = [](std::vector<double>& v, int size) { v.assign(size, 0.0); };
+    for (auto* v : {&w_, &wt_, &xl_, &xu_, &xl0_, &xu0_, &zl_, &zu_, &dzl_, &dzu_, &grad_, &diag_,
+                    &grad_scale_})
+      vec(*v, n_);
+    for (auto* v : {&c_,       &ct_,      &gl_,   &gu_,        &lam_,    &target_, &gamma_,
+                    &gamma0_,  &cs_,      &s_,    &st_,        &sl_,     &su_,     &tl_,
+                    &tu_,      &tlt_,     &tut_,  &zsl_,       &zsu_,    &ztl_,    &ztu_,
+                    &ds_,      &dtl_,     &dtu_,  &sig_s_,     &sig_tl_, &sig_tu_, &rtil_s_,
+                    &rtil_tl_, &rtil_tu_, &csoc_, &row_scale_, &resid_})
+      vec(*v, m_);
+    vec(rhs_, n_ + m_);
+    vec(saved_sol_, n_ + m_);
+    for (auto* v : {&saved_ds_, &saved_dtl_, &saved_dtu_}) vec(*v, m_);
+    for (auto* v : {&saved_dzl_, &saved_dzu_}) vec(*v, n_);
+    vec(sol_, n_ + m_);
+    vec(res_, n_ + m_);
+    vec(corr_, n_ + m_);
+    vec(jac_, static_cast<int>(jac_rows_.size()));
+    vec(hess_, static_cast<int>(hess_rows_.size()));
+    vec(blocks_, layout_.numBlockValues());
+    vec(lam_eval_, m_);
+    has_l_.assign(n_, 0);
+    has_u_.assign(n_, 0);
+    row_.assign(m_, Row::Hard);
+    row_has_l_.assign(m_, 0);
+    row_has_u_.assign(m_, 0);
+    filter_.reserve(1024);
+    feasible_.assign(n_, 0.0);
+  }
+
+  bool matches(const SparseNlp& nlp) const {
+    if (&nlp != &nlp_) return false;
+    const NlpStructure& s = nlp.structure();
+    return s.num_variables == n_ && s.num_constraints == m_ && s.jac_rows == jac_rows_ &&
+           s.jac_cols == jac_cols_ && s.hess_rows == hess_rows_ && s.hess_cols == hess_cols_;
+  }
+
+  SolveResult solve(const PrimalDual* start, const IpmOptions& options,
+                    const std::atomic<bool>& stop, IpmStatistics& stats);
+
+ private:
+  // ---- evaluation (scaled) -------------------------------------------------------
+  struct Failure {
+    SolveStatus status;
+    std::string message;
+  };
+  bool evalF(const double* x, double& f) {
+    const auto t0 = Clock::now();
+    bool ok = false;
+    try {
+      ok = nlp_.objective(x, f);
+    } catch (const std::exception& e) {
+      throwEval(std::string("exception: ") + e.what());
+    }
+    eval_s_ += seconds(t0);
+    f *= obj_scale_;
+    return ok && std::isfinite(f);
+  }
+  bool evalC(const double* x, double* c) {
+    const auto t0 = Clock::now();
+    bool ok = false;
+    try {
+      ok = nlp_.constraints(x, c);
+    } catch (const std::exception& e) {
+      throwEval(std::string("exception: ") + e.what());
+    }
+    eval_s_ += seconds(t0);
+    for (int j = 0; j < m_; ++j) c[j] *= row_scale_[j];
+    return ok;
+  }
+  // Derivatives at w_ with multipliers lam_ (scaled problem): gradient, blocks.
+  bool evalDerivatives() {
+    const auto t0 = Clock::now();
+    bool ok = false;
+    try {
+      ok = nlp_.gradient(w_.data(), grad_.data()) && nlp_.jacobian(w_.data(), jac_.data());
+      if (ok) {
+        for (int j = 0; j < m_; ++j)
+          lam_eval_[j] = row_.at(j) == Row::Inactive ? 0.0 : lam_[j] * row_scale_[j];
+        ok = nlp_.hessian(w_.data(), obj_scale_, lam_eval_.data(), hess_.data());
+      }
+    } catch (const std::exception& e) {
+      throwEval(std::string("exception: ") + e.what());
+    }
+    eval_s_ += seconds(t0);
+    if (!ok) return false;
+    for (int i = 0; i < n_; ++i) grad_[i] *= obj_scale_;
+    for (size_t e = 0; e < jac_.size(); ++e) jac_[e] *= row_scale_[jac_rows_[e]];
+    layout_.scatterJacobian(jac_.data(), blocks_.data());
+    layout_.scatterHessian(hess_.data(), blocks_.data());
+    return true;
+  }
+  [[noreturn]] void throwEval(const std::string& what) {
+    throw Failure{SolveStatus::EvaluationError, what};
+  }
+  std::string nlpError(const char* what) const {
+    const std::string& e = nlp_.lastError();
+    return std::string("riccati_ipm: ") + what + (e.empty() ? " is not finite" : ": " + e);
+  }
+
+  // ---- setup -----------------------------------------------------------------------
+  void classify();
+  void computeScaling();
+  void initialise(const PrimalDual* start);
+  // ---- per iteration ---------------------------------------------------------------
+  void rowResiduals(const double* c, const double* s, const double* tl, const double* tu,
+                    double* out) const;
+  double theta(const double* c, const double* s, const double* tl, const double* tu);
+  double barrierObjective(double f, const double* w, const double* s, const double* tl,
+                          const double* tu) const;
+  double barrierDirectional() const;
+  struct Errors {
+    double dual = 0, primal = 0, compl_ = 0, scaled = 0;
+    double dual_unscaled = 0, primal_unscaled = 0, compl_unscaled = 0;
+  };
+  Errors errors(double mu);
+  void buildDiagonals(double delta_w);
+  void buildRhs(const double* row_resid);
+  bool factorizeWithCorrection(IpmStatistics& stats);
+  void solveRefined(IpmStatistics& stats);
+  void recoverSteps();
+  void fractionToBoundary(double tau, double& alpha_primal, double& alpha_dual) const;
+  void trialPoint(double alpha, const double* dw, const double* ds, const double* dtl,
+                  const double* dtu);
+  void accept(double alpha, double alpha_dual);
+  void fillResult(SolveResult& r);
+  // The Newton step, kept while second-order corrections overwrite it.
+  void saveStep() {
+    saved_sol_ = sol_;
+    saved_ds_ = ds_;
+    saved_dtl_ = dtl_;
+    saved_dtu_ = dtu_;
+    saved_dzl_ = dzl_;
+    saved_dzu_ = dzu_;
+  }
+  void restoreStep() {
+    sol_ = saved_sol_;
+    ds_ = saved_ds_;
+    dtl_ = saved_dtl_;
+    dtu_ = saved_dtu_;
+    dzl_ = saved_dzl_;
+    dzu_ = saved_dzu_;
+  }
+  void printIteration(int iter, double f, const Errors& e, double alpha_du, double alpha_pr,
+                      char kind) const;
+
+  SparseNlp& nlp_;
+  IpmOptions o_;
+  StageLayout layout_;
+  RiccatiKkt kkt_;
+  int n_ = 0, m_ = 0;
+  std::vector<int> jac_rows_, jac_cols_, hess_rows_, hess_cols_;
+  // Primal-dual iterate (scaled problem).
+  std::vector<double> w_, wt_, xl_, xu_, xl0_, xu0_, zl_, zu_, dzl_, dzu_, grad_, diag_,
+      grad_scale_;
+  std::vector<char> has_l_, has_u_;
+  std::vector<Row> row_;
+  std::vector<char> row_has_l_, row_has_u_;
+  std::vector<double> c_, ct_, gl_, gu_, lam_, target_, gamma_, gamma0_, cs_;
+  std::vector<double> s_, st_, sl_, su_, tl_, tu_, tlt_, tut_, zsl_, zsu_, ztl_, ztu_, ds_, dtl_,
+      dtu_, sig_s_, sig_tl_, sig_tu_, rtil_s_, rtil_tl_, rtil_tu_, csoc_, row_scale_, resid_;
+  std::vector<double> rhs_, sol_, res_, corr_, jac_, hess_, blocks_, lam_eval_;
+  std::vector<double> saved_sol_, saved_ds_, saved_dtl_, saved_dtu_, saved_dzl_, saved_dzu_;
+  std::vector<std::pair<double, double>> filter_;
+  std::vector<double> feasible_;
+  bool has_feasible_ = false;
+  double obj_scale_ = 1.0, f_ = 0.0, ft_ = 0.0, mu_ = 0.1, delta_w_last_ = 0.0, delta_w_ = 0.0;
+  double eval_s_ = 0.0, linear_s_ = 0.0, rho_ = 1e4;
+  int inertia_fixes_ = 0;
+};
+
+// ---- classification and scaling ------------------------------------------------------
+
+void InteriorPoint::Run::classify() {
+  nlp_.bounds(xl_.data(), xu_.data(), gl_.data(), gu_.data());
+  xl0_ = xl_;
+  xu0_ = xu_;
+  const double relax = o_.bound_relax_factor;
+  for (int i = 0; i < n_; ++i) {
+    if (std::isnan(xl_[i]) || std::isnan(xu_[i]) || xl_[i] > xu_[i])
+      throw Failure{SolveStatus::Failed, "riccati_ipm: the bounds of " + nlp_.variableName(i) +
+                                             " are empty or not numbers"};
+    has_l_[i] = xl_[i] > -kInf;
+    has_u_[i] = xu_[i] < kInf;
+    if (has_l_[i]) xl_[i] -= relax * std::max(1.0, std::abs(xl_[i]));
+    if (has_u_[i]) xu_[i] += relax * std::max(1.0, std::abs(xu_[i]));
+  }
+  for (int j = 0; j < m_; ++j) {
+    const double lo = gl_[j], hi = gu_[j];
+    if (std::isnan(lo) || std::isnan(hi) || lo > hi)
+      throw Failure{SolveStatus::Failed, "riccati_ipm: the bounds of " + nlp_.constraintName(j) +
+                                             " are empty or not numbers"};
+    const RowKind kind = layout_.rowKind(j);
+    if (kind != RowKind::Path) {
+      if (lo != hi)
+        throw Failure{SolveStatus::Failed,
+                      "riccati_ipm: " + nlp_.constraintName(j) +
+                          " is an initial-state or defect row but its bounds differ"};
+      row_[j] = Row::Hard;
+      target_[j] = lo;
+      continue;
+    }
+    row_has_l_[j] = lo > -kInf;
+    row_has_u_[j] = hi < kInf;
+    if (lo == hi) {
+      row_[j] = o_.elastic_equalities ? Row::Elastic : Row::Hard;
+      target_[j] = lo;
+    } else if (!row_has_l_[j] && !row_has_u_[j]) {
+      row_[j] = Row::Inactive;
+    } else {
+      row_[j] = o_.elastic_inequalities ? Row::ElasticIneq : Row::Inequality;
+      sl_[j] = row_has_l_[j] ? lo - relax * std::max(1.0, std::abs(lo)) : -kInf;
+      su_[j] = row_has_u_[j] ? hi + relax * std::max(1.0, std::abs(hi)) : kInf;
+    }
+  }
+}
+
+// Ipopt's gradient-based scaling: the objective and each row scaled down so
+// that no gradient entry exceeds nlp_scaling_max_gradient at the start.
+void InteriorPoint::Run::computeScaling() {
+  obj_scale_ = 1.0;
+  std::fill(row_scale_.begin(), row_scale_.end(), 1.0);
+  const double gmax = o_.nlp_scaling_max_gradient;
+  if (!(gmax > 0.0)) return;
+  if (!nlp_.gradient(w_.data(), grad_.data())) throwEval(nlpError("the objective gradient"));
+  if (!nlp_.jacobian(w_.data(), jac_.data())) throwEval(nlpError("the constraint Jacobian"));
+  double g = 0.0;
+  for (int i = 0; i < n_; ++i) g = std::max(g, std::abs(grad_[i]));
+  if (g > gmax) obj_scale_ = gmax / g;
+  std::vector<double>& rmax = resid_;  // work
+  std::fill(rmax.begin(), rmax.end(), 0.0);
+  for (size_t e = 0; e < jac_.size(); ++e)
+    rmax[jac_rows_[e]] = std::max(rmax[jac_rows_[e]], std::abs(jac_[e]));
+  for (int j = 0; j < m_; ++j)
+    if (rmax[j] > gmax && layout_.rowKind(j) != RowKind::Initial) row_scale_[j] = gmax / rmax[j];
+}
+
+void InteriorPoint::Run::initialise(const PrimalDual* start) {
+  const bool warm = start && start->hasMultipliers();
+  if (start)
+    w_ = start->x;
+  else
+    nlp_.initialGuess(w_.data());
+  // Push the start into the interior of the bounds.
+  const double push = o_.bound_push;
+  const double frac = o_.bound_frac;
+  for (int i = 0; i < n_; ++i) {
+    const double l = xl_[i], u = xu_[i];
+    double pl = has_l_[i] ? push * std::max(1.0, std::abs(l)) : 0.0;
+    double pu = has_u_[i] ? push * std::max(1.0, std::abs(u)) : 0.0;
+    if (has_l_[i] && has_u_[i]) {
+      pl = std::min(pl, frac * (u - l));
+      pu = std::min(pu, frac * (u - l));
+    }
+    if (has_l_[i] && w_[i] < l + pl) w_[i] = l + pl;
+    if (has_u_[i] && w_[i] > u - pu) w_[i] = u - pu;
+    if (has_l_[i] && has_u_[i] && l + pl > u - pu) w_[i] = 0.5 * (l + u);
+  }
+  computeScaling();
+  for (int j = 0; j < m_; ++j) {
+    target_[j] *= row_scale_[j];
+    sl_[j] *= row_scale_[j];
+    su_[j] *= row_scale_[j];
+  }
+  mu_ = o_.mu_init;
+  rho_ = o_.elastic_penalty;
+  // Multipliers (scaled: lambda_s = lambda sigma_f / sigma_j, z_s = z sigma_f).
+  const double mpush = o_.bound_mult_init;
+  for (int j = 0; j < m_; ++j)
+    lam_[j] =
+        warm && row_[j] != Row::Inactive ? start->lambda[j] * obj_scale_ / row_scale_[j] : 0.0;
+  for (int i = 0; i < n_; ++i) {
+    zl_[i] = zu_[i] = 0.0;
+    if (warm && !start->z_lower.empty()) {
+      if (has_l_[i]) zl_[i] = std::max(start->z_lower[i] * obj_scale_, mpush);
+      if (has_u_[i]) zu_[i] = std::max(start->z_upper[i] * obj_scale_, mpush);
+    } else {
+      if (has_l_[i]) zl_[i] = warm ? std::max(mu_ / (w_[i] - xl_[i]), mpush) : o_.bound_mult_init;
+      if (has_u_[i]) zu_[i] = warm ? std::max(mu_ / (xu_[i] - w_[i]), mpush) : o_.bound_mult_init;
+    }
+  }
+  if (!evalC(w_.data(), c_.data())) throwEval(nlpError("the constraints at the start"));
+  if (!evalF(w_.data(), f_)) throwEval(nlpError("the objective at the start"));
+  // Slacks inside their bounds, elastic variables closing each row.
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    if (r == Row::Inequality || r == Row::ElasticIneq) {
+      const double l = sl_[j], u = su_[j];
+      double pl = row_has_l_[j] ? push * std::max(1.0, std::abs(l)) : 0.0;
+      double pu = row_has_u_[j] ? push * std::max(1.0, std::abs(u)) : 0.0;
+      if (row_has_l_[j] && row_has_u_[j]) {
+        pl = std::min(pl, frac * (u - l));
+        pu = std::min(pu, frac * (u - l));
+      }
+      double s = c_[j];
+      if (row_has_l_[j]) s = std::max(s, l + pl);
+      if (row_has_u_[j]) s = std::min(s, u - pu);
+      s_[j] = s;
+      const double lj = lam_[j];
+      zsl_[j] =
+          row_has_l_[j] ? std::max(warm ? std::max(-lj, 0.0) : o_.bound_mult_init, mpush) : 0.0;
+      zsu_[j] =
+          row_has_u_[j] ? std::max(warm ? std::max(lj, 0.0) : o_.bound_mult_init, mpush) : 0.0;
+    }
+    if (r == Row::Elastic || r == Row::ElasticIneq) {
+      const double base = r == Row::Elastic ? target_[j] : s_[j];
+      const double t0 = mu_ / rho_;
+      tl_[j] = std::max(base - c_[j], 0.0) + t0;
+      tu_[j] = std::max(c_[j] - base, 0.0) + t0;
+      ztl_[j] = mu_ / tl_[j];
+      ztu_[j] = mu_ / tu_[j];
+    }
+  }
+  filter_.clear();
+  delta_w_last_ = 0.0;
+}
+
+// ---- measures -----------------------------------------------------------------------
+
+void InteriorPoint::Run::rowResiduals(const double* c, const double* s, const double* tl,
+                                      const double* tu, double* out) const {
+  for (int j = 0; j < m_; ++j) {
+    switch (row_[j]) {
+      case Row::Hard:
+        out[j] = c[j] - target_[j];
+        break;
+      case Row::Elastic:
+        out[j] = c[j] - target_[j] + tl[j] - tu[j];
+        break;
+      case Row::Inequality:
+        out[j] = c[j] - s[j];
+        break;
+      case Row::ElasticIneq:
+        out[j] = c[j] - s[j] + (row_has_l_[j] ? tl[j] : 0.0) - (row_has_u_[j] ? tu[j] : 0.0);
+        break;
+      case Row::Inactive:
+        out[j] = 0.0;
+        break;
+    }
+  }
+}
+
+double InteriorPoint::Run::theta(const double* c, const double* s, const double* tl,
+                                 const double* tu) {
+  rowResiduals(c, s, tl, tu, resid_.data());
+  double t = 0.0;
+  for (int j = 0; j < m_; ++j) t += std::abs(resid_[j]);
+  return t;
+}
+
+double InteriorPoint::Run::barrierObjective(double f, const double* w, const double* s,
+                                            const double* tl, const double* tu) const {
+  double phi = f, logs = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    if (has_l_[i]) logs += std::log(w[i] - xl_[i]);
+    if (has_u_[i]) logs += std::log(xu_[i] - w[i]);
+  }
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    if (r == Row::Inequality || r == Row::ElasticIneq) {
+      if (row_has_l_[j]) logs += std::log(s[j] - sl_[j]);
+      if (row_has_u_[j]) logs += std::log(su_[j] - s[j]);
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j])) {
+      phi += rho_ * tl[j];
+      logs += std::log(tl[j]);
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j])) {
+      phi += rho_ * tu[j];
+      logs += std::log(tu[j]);
+    }
+  }
+  return phi - mu_ * logs;
+}
+
+// grad(phi)' d for the current step (sol_ holds dw; ds_, dtl_, dtu_ the rest).
+double InteriorPoint::Run::barrierDirectional() const {
+  double d = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    double g = grad_[i];
+    if (has_l_[i]) g -= mu_ / (w_[i] - xl_[i]);
+    if (has_u_[i]) g += mu_ / (xu_[i] - w_[i]);
+    d += g * sol_[i];
+  }
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    if (r == Row::Inequality || r == Row::ElasticIneq) {
+      double g = 0.0;
+      if (row_has_l_[j]) g -= mu_ / (s_[j] - sl_[j]);
+      if (row_has_u_[j]) g += mu_ / (su_[j] - s_[j]);
+      d += g * ds_[j];
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j]))
+      d += (rho_ - mu_ / tl_[j]) * dtl_[j];
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j]))
+      d += (rho_ - mu_ / tu_[j]) * dtu_[j];
+  }
+  return d;
+}
+
+InteriorPoint::Run::Errors InteriorPoint::Run::errors(double mu) {
+  Errors e;
+  // Dual infeasibility: grad f + J' lambda - z_l + z_u, and the slacks' stationarity.
+  std::fill(grad_scale_.begin(), grad_scale_.end(), 0.0);
+  for (size_t k = 0; k < jac_.size(); ++k)
+    grad_scale_[jac_cols_[k]] += jac_[k] * lam_[jac_rows_[k]];
+  double znorm = 0.0, lnorm = 0.0;
+  int nz = 0;
+  for (int i = 0; i < n_; ++i) {
+    const double r = grad_[i] + grad_scale_[i] - zl_[i] + zu_[i];
+    e.dual = std::max(e.dual, std::abs(r));
+    if (has_l_[i]) {
+      e.compl_ = std::max(e.compl_, std::abs((w_[i] - xl_[i]) * zl_[i] - mu));
+      znorm += zl_[i];
+      ++nz;
+    }
+    if (has_u_[i]) {
+      e.compl_ = std::max(e.compl_, std::abs((xu_[i] - w_[i]) * zu_[i] - mu));
+      znorm += zu_[i];
+      ++nz;
+    }
+  }
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    if (r == Row::Inactive) continue;
+    lnorm += std::abs(lam_[j]);
+    if (r == Row::Inequality || r == Row::ElasticIneq) {
+      e.dual = std::max(e.dual, std::abs(-lam_[j] - zsl_[j] + zsu_[j]));
+      if (row_has_l_[j]) {
+        e.compl_ = std::max(e.compl_, std::abs((s_[j] - sl_[j]) * zsl_[j] - mu));
+        znorm += zsl_[j];
+        ++nz;
+      }
+      if (row_has_u_[j]) {
+        e.compl_ = std::max(e.compl_, std::abs((su_[j] - s_[j]) * zsu_[j] - mu));
+        znorm += zsu_[j];
+        ++nz;
+      }
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j])) {
+      e.dual = std::max(e.dual, std::abs(rho_ + lam_[j] - ztl_[j]));
+      e.compl_ = std::max(e.compl_, std::abs(tl_[j] * ztl_[j] - mu));
+      znorm += ztl_[j];
+      ++nz;
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j])) {
+      e.dual = std::max(e.dual, std::abs(rho_ - lam_[j] - ztu_[j]));
+      e.compl_ = std::max(e.compl_, std::abs(tu_[j] * ztu_[j] - mu));
+      znorm += ztu_[j];
+      ++nz;
+    }
+  }
+  rowResiduals(c_.data(), s_.data(), tl_.data(), tu_.data(), resid_.data());
+  double primal_unscaled = 0.0;
+  for (int j = 0; j < m_; ++j) {
+    e.primal = std::max(e.primal, std::abs(resid_[j]));
+    primal_unscaled = std::max(primal_unscaled, std::abs(resid_[j]) / row_scale_[j]);
+  }
+  const double sd = std::max(kScaleMax, (lnorm + znorm) / std::max(1, m_ + nz)) / kScaleMax;
+  const double sc = std::max(kScaleMax, znorm / std::max(1, nz)) / kScaleMax;
+  e.scaled = std::max({e.dual / sd, e.primal, e.compl_ / sc});
+  e.dual_unscaled = e.dual / obj_scale_;
+  e.compl_unscaled = e.compl_ / obj_scale_;
+  e.primal_unscaled = primal_unscaled;
+  return e;
+}
+
+// ---- the Newton system ----------------------------------------------------------------
+
+void InteriorPoint::Run::buildDiagonals(double delta_w) {
+  for (int i = 0; i < n_; ++i) {
+    double d = delta_w;
+    if (has_l_[i]) d += zl_[i] / (w_[i] - xl_[i]);
+    if (has_u_[i]) d += zu_[i] / (xu_[i] - w_[i]);
+    diag_[i] = d;
+  }
+  const double dc = o_.equality_regularization;
+  for (int j = 0; j < m_; ++j) {
+    double g = 0.0, g0 = 0.0;
+    sig_s_[j] = sig_tl_[j] = sig_tu_[j] = 0.0;
+    const Row r = row_[j];
+    if (r == Row::Inactive) {
+      gamma_[j] = gamma0_[j] = kInf;
+      continue;
+    }
+    if (layout_.rowKind(j) != RowKind::Path) {
+      gamma_[j] = gamma0_[j] = 0.0;  // exact in the recursion
+      continue;
+    }
+    if (r == Row::Hard) {
+      g = dc;
+      g0 = 0.0;
+    }
+    if (r == Row::Inequality || r == Row::ElasticIneq) {
+      double sg = delta_w;
+      if (row_has_l_[j]) sg += zsl_[j] / (s_[j] - sl_[j]);
+      if (row_has_u_[j]) sg += zsu_[j] / (su_[j] - s_[j]);
+      sig_s_[j] = sg;
+      g += 1.0 / sg;
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j])) {
+      sig_tl_[j] = ztl_[j] / tl_[j] + delta_w;
+      g += 1.0 / sig_tl_[j];
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j])) {
+      sig_tu_[j] = ztu_[j] / tu_[j] + delta_w;
+      g += 1.0 / sig_tu_[j];
+    }
+    if (r != Row::Hard) g0 = g;
+    gamma_[j] = g;
+    gamma0_[j] = g0;
+  }
+}
+
+// rhs = -[grad phi + J' lambda; row residuals - slack terms]; `row_resid` is
+// the rows' residual (the current one, or a second-order correction's).
+void InteriorPoint::Run::buildRhs(const double* row_resid) {
+  std::fill(rhs_.begin(), rhs_.begin() + n_, 0.0);
+  for (size_t k = 0; k < jac_.size(); ++k) rhs_[jac_cols_[k]] -= jac_[k] * lam_[jac_rows_[k]];
+  for (int i = 0; i < n_; ++i) {
+    double g = grad_[i];
+    if (has_l_[i]) g -= mu_ / (w_[i] - xl_[i]);
+    if (has_u_[i]) g += mu_ / (xu_[i] - w_[i]);
+    rhs_[i] -= g;
+  }
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    double v = -row_resid[j];
+    rtil_s_[j] = rtil_tl_[j] = rtil_tu_[j] = 0.0;
+    if (r == Row::Inactive) {
+      v = 0.0;
+    } else {
+      // Each row-local variable v with row coefficient a: Sigma dv + a dl = -rtil,
+      // rtil = grad phi_v + a lambda; the row's rhs gains sum a rtil / Sigma.
+      if (r == Row::Inequality || r == Row::ElasticIneq) {
+        double g = 0.0;
+        if (row_has_l_[j]) g -= mu_ / (s_[j] - sl_[j]);
+        if (row_has_u_[j]) g += mu_ / (su_[j] - s_[j]);
+        rtil_s_[j] = g - lam_[j];
+        v += -rtil_s_[j] / sig_s_[j];
+      }
+      if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j])) {
+        rtil_tl_[j] = rho_ - mu_ / tl_[j] + lam_[j];
+        v += rtil_tl_[j] / sig_tl_[j];
+      }
+      if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j])) {
+        rtil_tu_[j] = rho_ - mu_ / tu_[j] - lam_[j];
+        v += -rtil_tu_[j] / sig_tu_[j];
+      }
+    }
+    rhs_[n_ + j] = v;
+  }
+}
+
+// Ipopt's inertia correction: the smallest delta_w (from the last one, scaled
+// by 1/3 or up by 8, 100 the first time) for which the recursion succeeds.
+bool InteriorPoint::Run::factorizeWithCorrection(IpmStatistics& stats) {
+  double dw = 0.0;
+  for (int attempt = 0;; ++attempt) {
+    buildDiagonals(dw);
+    const auto t0 = Clock::now();
+    const FactorStatus f = kkt_.factorize(blocks_.data(), diag_.data(), gamma_.data());
+    linear_s_ += seconds(t0);
+    ++stats.factorizations;
+    stats.factor_flops += kkt_.factorFlops();
+    if (f.kind == FactorStatus::SingularDefect)
+      throw Failure{SolveStatus::Failed,
+                    "riccati_ipm: interval " + std::to_string(f.stage) + " (knots " +
+                        std::to_string(f.stage) + "-" + std::to_string(f.stage + 1) +
+                        "): the defect's Jacobian with respect to the next knot's state is "
+                        "singular (an implicit integrator with too large a step?)"};
+    if (f.ok()) {
+      delta_w_ = dw;
+      if (dw > 0.0) delta_w_last_ = dw;
+      return true;
+    }
+    ++inertia_fixes_;
+    if (dw == 0.0)
+      dw = delta_w_last_ == 0.0 ? o_.first_hessian_perturbation
+                                : std::max(o_.min_hessian_perturbation, delta_w_last_ / 3.0);
+    else
+      dw *= (delta_w_last_ == 0.0 ? 100.0 : 8.0);
+    if (dw > o_.max_hessian_perturbation) return false;
+  }
+}
+
+// sol = K^-1 rhs, refined against the system without the equality regularisation.
+void InteriorPoint::Run::solveRefined(IpmStatistics& stats) {
+  const auto t0 = Clock::now();
+  kkt_.solve(rhs_.data(), sol_.data());
+  double rhs_norm = 0.0;
+  for (double v : rhs_) rhs_norm = std::max(rhs_norm, std::abs(v));
+  double last = kInf;
+  for (int it = 0; it < o_.max_refinement_steps; ++it) {
+    kkt_.multiply(gamma0_.data(), sol_.data(), res_.data());
+    double r = 0.0;
+    for (int i = 0; i < n_ + m_; ++i) {
+      res_[i] = rhs_[i] - res_[i];
+      r = std::max(r, std::abs(res_[i]));
+    }
+    if (o_.print_level >= 2)
+      std::printf("  refinement %d: residual %.3e (rhs %.3e)\n", it, r, rhs_norm);
+    if (!(r > o_.refinement_tol * std::max(1.0, rhs_norm)) || !(r < 0.5 * last)) break;
+    last = r;
+    kkt_.solve(res_.data(), corr_.data());
+    for (int i = 0; i < n_ + m_; ++i) sol_[i] += corr_[i];
+    ++stats.refinement_steps;
+  }
+  linear_s_ += seconds(t0);
+}
+
+// Row-local steps (slacks, elastic variables) and the bound multipliers' steps.
+void InteriorPoint::Run::recoverSteps() {
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    const double dl = sol_[n_ + j];
+    ds_[j] = dtl_[j] = dtu_[j] = 0.0;
+    if (r == Row::Inequality || r == Row::ElasticIneq) ds_[j] = -(rtil_s_[j] - dl) / sig_s_[j];
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j]))
+      dtl_[j] = -(rtil_tl_[j] + dl) / sig_tl_[j];
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j]))
+      dtu_[j] = -(rtil_tu_[j] - dl) / sig_tu_[j];
+  }
+  for (int i = 0; i < n_; ++i) {
+    dzl_[i] =
+        has_l_[i] ? mu_ / (w_[i] - xl_[i]) - zl_[i] - zl_[i] / (w_[i] - xl_[i]) * sol_[i] : 0.0;
+    dzu_[i] =
+        has_u_[i] ? mu_ / (xu_[i] - w_[i]) - zu_[i] + zu_[i] / (xu_[i] - w_[i]) * sol_[i] : 0.0;
+  }
+}
+
+void InteriorPoint::Run::fractionToBoundary(double tau, double& ap, double& ad) const {
+  ap = 1.0;
+  ad = 1.0;
+  const auto primal = [&](double dist, double step) {
+    if (step < 0.0) ap = std::min(ap, -tau * dist / step);
+  };
+  const auto dual = [&](double z, double dz) {
+    if (dz < 0.0) ad = std::min(ad, -tau * z / dz);
+  };
+  for (int i = 0; i < n_; ++i) {
+    if (has_l_[i]) {
+      primal(w_[i] - xl_[i], sol_[i]);
+      dual(zl_[i], dzl_[i]);
+    }
+    if (has_u_[i]) {
+      primal(xu_[i] - w_[i], -sol_[i]);
+      dual(zu_[i], dzu_[i]);
+    }
+  }
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    if (r == Row::Inequality || r == Row::ElasticIneq) {
+      if (row_has_l_[j]) {
+        const double d = s_[j] - sl_[j];
+        primal(d, ds_[j]);
+        dual(zsl_[j], mu_ / d - zsl_[j] - zsl_[j] / d * ds_[j]);
+      }
+      if (row_has_u_[j]) {
+        const double d = su_[j] - s_[j];
+        primal(d, -ds_[j]);
+        dual(zsu_[j], mu_ / d - zsu_[j] + zsu_[j] / d * ds_[j]);
+      }
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j])) {
+      primal(tl_[j], dtl_[j]);
+      dual(ztl_[j], mu_ / tl_[j] - ztl_[j] - ztl_[j] / tl_[j] * dtl_[j]);
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j])) {
+      primal(tu_[j], dtu_[j]);
+      dual(ztu_[j], mu_ / tu_[j] - ztu_[j] - ztu_[j] / tu_[j] * dtu_[j]);
+    }
+  }
+}
+
+void InteriorPoint::Run::trialPoint(double a, const double* dw, const double* ds, const double* dtl,
+                                    const double* dtu) {
+  for (int i = 0; i < n_; ++i) wt_[i] = w_[i] + a * dw[i];
+  for (int j = 0; j < m_; ++j) {
+    st_[j] = s_[j] + a * ds[j];
+    tlt_[j] = tl_[j] + a * dtl[j];
+    tut_[j] = tu_[j] + a * dtu[j];
+  }
+}
+
+// Takes the trial point (wt_, st_, tlt_, tut_, ct_, ft_) with the step's
+// multipliers: lambda by the primal step, bound multipliers by the dual one.
+void InteriorPoint::Run::accept(double ap, double ad) {
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    if (r == Row::Inequality || r == Row::ElasticIneq) {
+      if (row_has_l_[j]) {
+        const double d = s_[j] - sl_[j];
+        zsl_[j] += ad * (mu_ / d - zsl_[j] - zsl_[j] / d * ds_[j]);
+      }
+      if (row_has_u_[j]) {
+        const double d = su_[j] - s_[j];
+        zsu_[j] += ad * (mu_ / d - zsu_[j] + zsu_[j] / d * ds_[j]);
+      }
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j]))
+      ztl_[j] += ad * (mu_ / tl_[j] - ztl_[j] - ztl_[j] / tl_[j] * dtl_[j]);
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j]))
+      ztu_[j] += ad * (mu_ / tu_[j] - ztu_[j] - ztu_[j] / tu_[j] * dtu_[j]);
+    lam_[j] += ap * sol_[n_ + j];
+  }
+  for (int i = 0; i < n_; ++i) {
+    zl_[i] += ad * dzl_[i];
+    zu_[i] += ad * dzu_[i];
+  }
+  std::swap(w_, wt_);
+  std::swap(s_, st_);
+  std::swap(tl_, tlt_);
+  std::swap(tu_, tut_);
+  std::swap(c_, ct_);
+  f_ = ft_;
+  // Keep each bound multiplier within a factor kKappaSigma of mu / distance.
+  const auto clamp = [&](double& z, double d) {
+    const double c = mu_ / d;
+    z = std::max(std::min(z, kKappaSigma * c), c / kKappaSigma);
+  };
+  for (int i = 0; i < n_; ++i) {
+    if (has_l_[i]) clamp(zl_[i], w_[i] - xl_[i]);
+    if (has_u_[i]) clamp(zu_[i], xu_[i] - w_[i]);
+  }
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    if (r == Row::Inequality || r == Row::ElasticIneq) {
+      if (row_has_l_[j]) clamp(zsl_[j], s_[j] - sl_[j]);
+      if (row_has_u_[j]) clamp(zsu_[j], su_[j] - s_[j]);
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j])) clamp(ztl_[j], tl_[j]);
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j])) clamp(ztu_[j], tu_[j]);
+  }
+}
+
+void InteriorPoint::Run::printIteration(int iter, double f, const Errors& e, double ad, double ap,
+                                        char kind) const {
+  if (o_.print_level < 1) return;
+  if (iter % 10 == 0)
+    std::printf("iter    objective    inf_pr   inf_du lg(mu)  lg(rg) alpha_du alpha_pr ls\n");
+  std::printf("%4d %14.7e %8.2e %8.2e %6.1f %7s %8.2e %8.2e %c\n", iter, f / obj_scale_,
+              e.primal_unscaled, e.dual_unscaled, std::log10(mu_),
+              delta_w_ > 0
+                  ? std::to_string(static_cast<int>(std::round(std::log10(delta_w_)))).c_str()
+                  : "-",
+              ad, ap, kind);
+  std::fflush(stdout);
+}
+
+// ---- the result ------------------------------------------------------------------------
+
+void InteriorPoint::Run::fillResult(SolveResult& r) {
+  // Back inside the NLP's own bounds (they were relaxed by bound_relax_factor).
+  r.solution.x = w_;
+  for (int i = 0; i < n_; ++i)
+    r.solution.x[i] = std::min(std::max(r.solution.x[i], xl0_[i]), xu0_[i]);
+  r.solution.lambda.assign(m_, 0.0);
+  for (int j = 0; j < m_; ++j) r.solution.lambda[j] = lam_[j] * row_scale_[j] / obj_scale_;
+  r.solution.z_lower.assign(n_, 0.0);
+  r.solution.z_upper.assign(n_, 0.0);
+  for (int i = 0; i < n_; ++i) {
+    r.solution.z_lower[i] = zl_[i] / obj_scale_;
+    r.solution.z_upper[i] = zu_[i] / obj_scale_;
+  }
+  r.objective = f_ / obj_scale_;
+  // Softened rows: the NLP's own bounds, unscaled, at the returned point.
+  r.softened_rows.clear();
+  for (int j = 0; j < m_; ++j) {
+    const Row t = row_[j];
+    if (t != Row::Elastic && t != Row::ElasticIneq) continue;
+    const double cj = c_[j] / row_scale_[j];
+    double lo = t == Row::Elastic ? target_[j] / row_scale_[j] : gl_[j];
+    double hi = t == Row::Elastic ? target_[j] / row_scale_[j] : gu_[j];
+    const double v = std::max({lo - cj, cj - hi, 0.0});
+    if (v > o_.constr_viol_tol) r.softened_rows.push_back({j, v});
+  }
+  std::sort(r.softened_rows.begin(), r.softened_rows.end(),
+            [](const SoftenedRow& a, const SoftenedRow& b) { return a.violation > b.violation; });
+}
+
+SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions& options,
+                                      const std::atomic<bool>& stop, IpmStatistics& stats) {
+  const auto t_start = Clock::now();
+  o_ = options;
+  SolveResult result;
+  eval_s_ = linear_s_ = 0.0;
+  inertia_fixes_ = 0;
+  has_feasible_ = false;
+  int iter = 0;
+  try {
+    classify();
+    initialise(start);
+    if (!evalDerivatives()) throwEval(nlpError("a derivative at the start"));
+    double theta0 = theta(c_.data(), s_.data(), tl_.data(), tu_.data());
+    const double theta_max = 1e4 * std::max(1.0, theta0);
+    const double theta_min = 1e-4 * std::max(1.0, theta0);
+    int acceptable_count = 0;
+    const double mu_floor =
+        std::max(o_.mu_min, std::min(o_.tol, o_.compl_inf_tol) / (o_.barrier_tol_factor + 1.0));
+    double tau = std::max(o_.tau_min, 1.0 - mu_);
+    double alpha_du = 0.0, alpha_pr = 0.0;
+    char kind = ' ';
+    for (;; ++iter) {
+      Errors e = errors(0.0);
+      if (e.primal_unscaled <= o_.constr_viol_tol) {
+        std::copy(w_.begin(), w_.end(), feasible_.begin());
+        has_feasible_ = true;
+      }
+      printIteration(iter, f_, e, alpha_du, alpha_pr, kind);
+      const bool converged = e.scaled <= o_.tol && e.dual_unscaled <= o_.dual_inf_tol &&
+                             e.primal_unscaled <= o_.constr_viol_tol &&
+                             e.compl_unscaled <= o_.compl_inf_tol;
+      if (converged) {
+        result.status = SolveStatus::Success;
+        break;
+      }
+      const bool acceptable = e.scaled <= o_.acceptable_tol &&
+                              e.dual_unscaled <= o_.acceptable_dual_inf_tol &&
+                              e.primal_unscaled <= o_.acceptable_constr_viol_tol &&
+                              e.compl_unscaled <= o_.acceptable_compl_inf_tol;
+      acceptable_count = acceptable ? acceptable_count + 1 : 0;
+      if (acceptable && acceptable_count >= o_.acceptable_iter) {
+        result.status = SolveStatus::Acceptable;
+        break;
+      }
+      if (iter >= o_.max_iterations) {
+        result.status = SolveStatus::MaxIterations;
+        result.message = "riccati_ipm: stopped at the iteration limit (" +
+                         std::to_string(o_.max_iterations) + ")";
+        break;
+      }
+      if (stop.load(std::memory_order_relaxed)) {
+        result.status = SolveStatus::Interrupted;
+        result.message = "riccati_ipm: interrupted";
+        break;
+      }
+      // Barrier update (monotone): as long as the barrier problem is solved well enough.
+      for (;;) {
+        if (mu_ <= mu_floor) break;
+        const Errors em = errors(mu_);
+        if (!(em.scaled <= o_.barrier_tol_factor * mu_)) break;
+        mu_ = std::max(mu_floor, std::min(o_.mu_linear_decrease * mu_,
+                                          std::pow(mu_, o_.mu_superlinear_power)));
+        tau = std::max(o_.tau_min, 1.0 - mu_);
+        filter_.clear();
+      }
+      // Newton step.
+      if (!factorizeWithCorrection(stats)) {
+        result.status = SolveStatus::Failed;
+        result.message = "riccati_ipm: no Hessian regularisation up to " +
+                         std::to_string(o_.max_hessian_perturbation) +
+                         " made the stage Hessians positive definite";
+        break;
+      }
+      rowResiduals(c_.data(), s_.data(), tl_.data(), tu_.data(), resid_.data());
+      buildRhs(resid_.data());
+      solveRefined(stats);
+      recoverSteps();
+      double ap = 1.0, ad = 1.0;
+      fractionToBoundary(tau, ap, ad);
+      // Filter line search.
+      const double th = theta(c_.data(), s_.data(), tl_.data(), tu_.data());
+      const double phi = barrierObjective(f_, w_.data(), s_.data(), tl_.data(), tu_.data());
+      const double dphi = barrierDirectional();
+      const double alpha_min =
+          kAlphaMinFactor *
+          (dphi < 0.0 ? std::min({kGammaTheta, kGammaPhi * th / -dphi,
+                                  kDelta * std::pow(th, kSTheta) / std::pow(-dphi, kSPhi)})
+                      : kGammaTheta);
+      bool accepted = false, f_type = false;
+      double alpha = ap;
+      (void)ad;
+      kind = 'f';
+      int trials = 0;
+      const auto inFilter = [&](double t, double p) {
+        for (const auto& [ft, fp] : filter_)
+          if (t >= ft && p >= fp) return true;
+        return false;
+      };
+      const auto acceptable_trial = [&](double a, double th_t, double phi_t, bool& ftype) {
+        if (!(th_t <= theta_max) || inFilter(th_t, phi_t)) return false;
+        const bool switching =
+            dphi < 0.0 && a * std::pow(-dphi, kSPhi) > kDelta * std::pow(th, kSTheta);
+        if (th <= theta_min && switching) {
+          ftype = true;
+          return phi_t <= phi + kEta * a * dphi;
+        }
+        ftype = false;
+        return th_t <= (1.0 - kGammaTheta) * th || phi_t <= phi - kGammaPhi * th;
+      };
+      while (!accepted) {
+        ++trials;
+        trialPoint(alpha, sol_.data(), ds_.data(), dtl_.data(), dtu_.data());
+        bool ok = evalC(wt_.data(), ct_.data()) && evalF(wt_.data(), ft_);
+        double th_t = kInf, phi_t = kInf;
+        if (ok) {
+          th_t = theta(ct_.data(), st_.data(), tlt_.data(), tut_.data());
+          phi_t = barrierObjective(ft_, wt_.data(), st_.data(), tlt_.data(), tut_.data());
+          ok = std::isfinite(phi_t) && std::isfinite(th_t);
+        }
+        if (ok && acceptable_trial(alpha, th_t, phi_t, f_type)) {
+          accepted = true;
+          if (!f_type) filter_.push_back({(1.0 - kGammaTheta) * th, phi - kGammaPhi * th});
+          break;
+        }
+        // Second-order corrections on the first trial, when the violation grew:
+        // c_soc = alpha c(w) + c(w + alpha d), then alpha_soc c_soc + c(trial).
+        if (ok && trials == 1 && th_t >= th && o_.max_soc > 0) {
+          saveStep();
+          rowResiduals(c_.data(), s_.data(), tl_.data(), tu_.data(), cs_.data());
+          rowResiduals(ct_.data(), st_.data(), tlt_.data(), tut_.data(), csoc_.data());
+          for (int j = 0; j < m_; ++j) csoc_[j] += alpha * cs_[j];
+          double th_old = th_t;
+          for (int p = 0; p < o_.max_soc && !accepted; ++p) {
+            buildRhs(csoc_.data());
+            solveRefined(stats);
+            recoverSteps();
+            double ap_soc = 1.0, ad_soc = 1.0;
+            fractionToBoundary(tau, ap_soc, ad_soc);
+            trialPoint(ap_soc, sol_.data(), ds_.data(), dtl_.data(), dtu_.data());
+            if (!evalC(wt_.data(), ct_.data()) || !evalF(wt_.data(), ft_)) break;
+            const double th_s = theta(ct_.data(), st_.data(), tlt_.data(), tut_.data());
+            const double phi_s =
+                barrierObjective(ft_, wt_.data(), st_.data(), tlt_.data(), tut_.data());
+            if (!std::isfinite(phi_s) || !std::isfinite(th_s)) break;
+            if (acceptable_trial(alpha, th_s, phi_s, f_type)) {
+              accepted = true;
+              alpha = ap_soc;
+              ad = ad_soc;
+              kind = 'S';
+              if (!f_type) filter_.push_back({(1.0 - kGammaTheta) * th, phi - kGammaPhi * th});
+              break;
+            }
+            if (th_s > kKappaSoc * th_old) break;
+            th_old = th_s;
+            rowResiduals(ct_.data(), st_.data(), tlt_.data(), tut_.data(), resid_.data());
+            for (int j = 0; j < m_; ++j) csoc_[j] = ap_soc * csoc_[j] + resid_[j];
+          }
+          if (accepted) break;
+          restoreStep();
+        }
+        alpha *= 0.5;
+        if (alpha < alpha_min) break;
+      }
+      if (!accepted) {
+        // No acceptable step: take the shortest tried step on the violation alone
+        // if it decreases, else stop (a restoration phase would start here).
+        result.status = SolveStatus::RestorationFailed;
+        result.message =
+            "riccati_ipm: the line search found no acceptable step (the problem may be locally "
+            "infeasible in its hard constraints)";
+        break;
+      }
+      alpha_pr = alpha;
+      alpha_du = ad;
+      accept(alpha, ad);
+      if (!evalDerivatives()) {
+        result.status = SolveStatus::EvaluationError;
+        result.message = nlpError("a derivative");
+        break;
+      }
+    }
+  } catch (const Failure& f) {
+    result.status = f.status;
+    result.message = f.message;
+  }
+  result.iterations = iter;
+  fillResult(result);
+  if (result.status == SolveStatus::Success && !result.softened_rows.empty()) {
+    result.status = SolveStatus::Infeasible;
+    const SoftenedRow& worst = result.softened_rows.front();
+    result.message = "riccati_ipm: converged with " + std::to_string(result.softened_rows.size()) +
+                     " softened row(s) still violated; the largest, " +
+                     nlp_.constraintName(worst.row) + ", by " + std::to_string(worst.violation);
+  }
+  if (has_feasible_ && result.status != SolveStatus::Success) result.last_feasible_x = feasible_;
+  result.eval_time_s = eval_s_;
+  result.linear_solver_time_s = linear_s_;
+  result.solve_time_s = seconds(t_start);
+  if (o_.print_level >= 1)
+    std::printf(
+        "riccati_ipm: %d iterations, %.3f s: evaluation %.3f s, linear algebra %.3f s "
+        "(%d factorisations, %.1f Mflop each, %d refinement steps, %d inertia corrections)\n",
+        iter, result.solve_time_s, eval_s_, linear_s_, stats.factorizations,
+        stats.factorizations ? 1e-6 * stats.factor_flops / stats.factorizations : 0.0,
+        stats.refinement_steps, inertia_fixes_);
+  return result;
+}
+
+// ---- the public wrapper ------------------------------------------------------------------
+
+InteriorPoint::InteriorPoint() = default;
+InteriorPoint::~InteriorPoint() = default;
+
+SolveResult InteriorPoint::solve(SparseNlp& nlp, const PrimalDual* start, const IpmOptions& options,
+                                 const std::atomic<bool>& stop) {
+  stats_ = {};
+  SolveResult r;
+  const NlpStructure& s = nlp.structure();
+  if (start) {
+    const size_t n = static_cast<size_t>(s.num_variables),
+                 m = static_cast<size_t>(s.num_constraints);
+    if (start->x.size() != n || (start->hasMultipliers() && start->lambda.size() != m) ||
+        (!start->z_lower.empty() && start->z_lower.size() != n) ||
+        (!start->z_upper.empty() && start->z_upper.size() != n)) {
+      r.status = SolveStatus::Failed;
+      r.message = "riccati_ipm: the warm start has the wrong size (expected " + std::to_string(n) +
+                  " variables and " + std::to_string(m) + " multipliers)";
+      return r;
+    }
+  }
+  try {
+    if (!run_ || !run_->matches(nlp)) {
+      run_.reset();
+      run_ = std::make_unique<Run>(nlp);
+    }
+  } catch (const Error& e) {
+    r.status = SolveStatus::Failed;
+    r.message = e.what();
+    return r;
+  }
+  nlp.setEvaluationThreads(options.threads);
+  r = run_->solve(start, options, stop, stats_);
+  r.linear_solver_flops = stats_.factor_flops;
+  return r;
+}
+
+}  // namespace ocelot::riccati

@@ -1,0 +1,101 @@
+#pragma once
+// The Newton system of the interior-point method, in the reduced form left
+// after the row-local slack and elastic variables are eliminated, solved by a
+// stage-wise Riccati recursion over dense blocks:
+//
+//   [ W + D   J_D'  J_0'  J_P' ] [dw  ]   [r_w]
+//   [ J_D                      ] [dl_D] = [r_D]     defects (hard)
+//   [ J_0                      ] [dl_0]   [r_0]     initial state (hard)
+//   [ J_P               -Gamma ] [dl_P]   [r_P]     path rows
+//
+// W is the Hessian of the Lagrangian, D a diagonal (bound barrier and the
+// inertia regularisation), Gamma >= 0 a diagonal over the path rows (their
+// slacks' barrier, elastic variables, or the equality regularisation; +inf
+// drops a row). Vectors are NLP-shaped: n variables, then m rows.
+//
+// Each defect of interval k reads (x_k, u_k, x_{k+1}, u_{k+1}, p); its block
+// E_k = d defect / d x_{k+1} must be invertible. The path rows of each knot are
+// condensed into that knot's Hessian (J' Gamma^-1 J), the state is changed to
+// y_k = x_{k+1} - M_k u_{k+1} with M_k = -E_k^-1 dd/du_{k+1}, which keeps the
+// recursion at nx states for the implicit trapezoidal rule, and the classical
+// Riccati recursion runs backward over the knots with a Cholesky factorisation
+// of each stage's reduced Hessian: it fails exactly when the KKT matrix has the
+// wrong inertia, which the caller fixes by raising D. When the Hessian couples
+// neighbouring knots (RK4's interpolated control), the previous knot's (x, u)
+// become the recursion's state instead (nx + nu states). Parameters p are
+// carried as constant states. Cost: O(N (nx + nu)^3), one pass each way.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <string>
+#include <vector>
+
+#include "stage_layout.hpp"
+
+namespace ocelot::riccati {
+
+struct FactorStatus {
+  enum Kind { Ok, NotPositiveDefinite, SingularDefect } kind = Ok;
+  int stage = -1;  // the knot (NotPositiveDefinite) or interval (SingularDefect)
+  bool ok() const { return kind == Ok; }
+};
+
+class RiccatiKkt {
+ public:
+  explicit RiccatiKkt(const StageLayout& layout);
+
+  // Factorises the system for derivative blocks `blocks` (the layout's storage),
+  // the diagonal `diag` (n) and `gamma` (m, read on path rows). The arrays must
+  // stay valid and unchanged until the next factorize (solve and multiply read
+  // them). Does not allocate.
+  FactorStatus factorize(const double* blocks, const double* diag, const double* gamma);
+
+  // sol = K^-1 rhs for the factorised K (n + m each). Does not allocate.
+  void solve(const double* rhs, double* sol);
+
+  // out = K x with Gamma replaced by `gamma` (e.g. the unregularised system for
+  // iterative refinement); blocks and diag of the last factorize. No allocation.
+  void multiply(const double* gamma, const double* x, double* out);
+
+  // Floating-point operations of the last factorize.
+  double factorFlops() const { return factor_flops_; }
+
+ private:
+  struct Stage {
+    int nxi = 0;                              // recursion state size at this knot
+    Eigen::MatrixXd H;                        // condensed Hessian over (x, u, p) of the knot
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of E_k (k < N)
+    Eigen::MatrixXd M;                        // nx x nu: -E_k^-1 d defect_k / d u_{k+1}
+    Eigen::MatrixXd T;                        // cross coupling: (x_k, u_k, p) from (xi_k, v_k)
+    Eigen::MatrixXd A, B;                     // xi_{k+1} = A xi_k + B v_k + b_k
+    Eigen::MatrixXd Q, S, R;                  // stage cost over (xi, v)
+    Eigen::MatrixXd P;                        // cost-to-go Hessian at xi_k
+    Eigen::MatrixXd L;                        // Cholesky factor of the reduced Hessian R^
+    Eigen::MatrixXd Y;                        // L^-1 S^
+    Eigen::MatrixXd K;                        // feedback gain
+    Eigen::MatrixXd PA, PB;                   // work
+    Eigen::VectorXd b, q, r, p, k, xi, v, t, work;
+  };
+
+  void buildStageHessian(int k);
+  FactorStatus buildDynamics(int k);
+  void buildCostAndCross(int k);
+  void linearTerms(int k, const double* rhs);
+
+  const StageLayout& L_;
+  int n_ = 0, m_ = 0;
+  const double* blocks_ = nullptr;
+  const double* diag_ = nullptr;
+  const double* gamma_ = nullptr;
+  std::vector<Stage> st_;
+  Eigen::MatrixXd P0ff_;  // free part of P_0 (free initial states, parameters)
+  std::vector<int> free0_, fixed0_;
+  Eigen::VectorXd rhs_free_;
+  // Per knot (x, u, p) solution and condensed gradient; per-knot products.
+  Eigen::MatrixXd own_;   // (nz + np) x (N + 1)
+  Eigen::MatrixXd grad_;  // (nz + np) x (N + 1)
+  Eigen::VectorXd lambda_next_, zbuf_, zbuf2_, pbuf_;
+  double factor_flops_ = 0.0;
+};
+
+}  // namespace ocelot::riccati
