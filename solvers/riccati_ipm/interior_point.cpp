@@ -59,6 +59,12 @@ class InteriorPoint::Run {
       vec(*v, m_);
     vec(rhs_, n_ + m_);
     vec(saved_sol_, n_ + m_);
+    for (Step* st : {&aff_, &cen_}) {
+      vec(st->sol, n_ + m_);
+      vec(st->ds, m_);
+      vec(st->dtl, m_);
+      vec(st->dtu, m_);
+    }
     for (auto* v : {&saved_ds_, &saved_dtl_, &saved_dtu_}) vec(*v, m_);
     for (auto* v : {&saved_dzl_, &saved_dzu_}) vec(*v, n_);
     vec(sol_, n_ + m_);
@@ -74,6 +80,7 @@ class InteriorPoint::Run {
     row_has_l_.assign(m_, 0);
     row_has_u_.assign(m_, 0);
     filter_.reserve(1024);
+    progress_.reserve(4096);
     feasible_.assign(n_, 0.0);
   }
 
@@ -118,16 +125,13 @@ class InteriorPoint::Run {
     return ok;
   }
   // Derivatives at w_ with multipliers lam_ (scaled problem): gradient, blocks.
-  bool evalDerivatives() {
+  // Derivatives at w_ (scaled problem): gradient and Jacobian, then the
+  // Hessian of the Lagrangian with the multipliers lam_; into the blocks.
+  bool evalFirstDerivatives() {
     const auto t0 = Clock::now();
     bool ok = false;
     try {
       ok = nlp_.gradient(w_.data(), grad_.data()) && nlp_.jacobian(w_.data(), jac_.data());
-      if (ok) {
-        for (int j = 0; j < m_; ++j)
-          lam_eval_[j] = row_.at(j) == Row::Inactive ? 0.0 : lam_[j] * row_scale_[j];
-        ok = nlp_.hessian(w_.data(), obj_scale_, lam_eval_.data(), hess_.data());
-      }
     } catch (const std::exception& e) {
       throwEval(std::string("exception: ") + e.what());
     }
@@ -136,8 +140,41 @@ class InteriorPoint::Run {
     for (int i = 0; i < n_; ++i) grad_[i] *= obj_scale_;
     for (size_t e = 0; e < jac_.size(); ++e) jac_[e] *= row_scale_[jac_rows_[e]];
     layout_.scatterJacobian(jac_.data(), blocks_.data());
+    jacobian_changed_ = true;
+    return true;
+  }
+  bool evalHessian() {
+    const auto t0 = Clock::now();
+    bool ok = false;
+    try {
+      for (int j = 0; j < m_; ++j)
+        lam_eval_[j] = row_[j] == Row::Inactive ? 0.0 : lam_[j] * row_scale_[j];
+      ok = nlp_.hessian(w_.data(), obj_scale_, lam_eval_.data(), hess_.data());
+    } catch (const std::exception& e) {
+      throwEval(std::string("exception: ") + e.what());
+    }
+    eval_s_ += seconds(t0);
+    if (!ok) return false;
     layout_.scatterHessian(hess_.data(), blocks_.data());
     return true;
+  }
+  bool evalDerivatives() { return evalFirstDerivatives() && evalHessian(); }
+  // The multiplier step that minimises the dual infeasibility at the new point
+  // along dlambda (Ipopt's alpha_for_y min-dual-infeas), in [0, 1].
+  double minDualInfeasibilityStep() {
+    std::fill(grad_scale_.begin(), grad_scale_.end(), 0.0);
+    std::fill(wt_.begin(), wt_.end(), 0.0);
+    for (size_t k = 0; k < jac_.size(); ++k) {
+      grad_scale_[jac_cols_[k]] += jac_[k] * lam_[jac_rows_[k]];
+      wt_[jac_cols_[k]] += jac_[k] * sol_[n_ + jac_rows_[k]];
+    }
+    double rv = 0.0, vv = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const double r = grad_[i] + grad_scale_[i] - zl_[i] + zu_[i];
+      rv += r * wt_[i];
+      vv += wt_[i] * wt_[i];
+    }
+    return vv > 0.0 ? std::min(1.0, std::max(0.0, -rv / vv)) : 1.0;
   }
   [[noreturn]] void throwEval(const std::string& what) {
     throw Failure{SolveStatus::EvaluationError, what};
@@ -165,10 +202,36 @@ class InteriorPoint::Run {
   Errors errors(double mu);
   void buildDiagonals(double delta_w);
   void buildRhs(const double* row_resid);
-  bool factorizeWithCorrection(IpmStatistics& stats);
-  void solveRefined(IpmStatistics& stats);
+  // The smallest regularisation, at least `at_least`, with the right inertia.
+  bool factorizeWithCorrection(IpmStatistics& stats, double at_least = 0.0);
+  [[noreturn]] bool singularDefect(int interval);
+  double solveRefined(IpmStatistics& stats);
   void recoverSteps();
+  void recoverRowSteps();    // slack and elastic steps from sol_ and the last rhs
+  void recoverBoundDuals();  // bound multipliers' steps from sol_ and mu_
+  struct Step {
+    std::vector<double> sol, ds, dtl, dtu;
+  };
+  void keepStep(Step& into) {
+    into.sol = sol_;
+    into.ds = ds_;
+    into.dtl = dtl_;
+    into.dtu = dtu_;
+  }
+  // sol_ (and the row steps) = aff_ + sigma cen_.
+  void combineStep(double sigma) {
+    for (size_t i = 0; i < sol_.size(); ++i) sol_[i] = aff_.sol[i] + sigma * cen_.sol[i];
+    for (int j = 0; j < m_; ++j) {
+      ds_[j] = aff_.ds[j] + sigma * cen_.ds[j];
+      dtl_[j] = aff_.dtl[j] + sigma * cen_.dtl[j];
+      dtu_[j] = aff_.dtu[j] + sigma * cen_.dtu[j];
+    }
+  }
+  double bestCentring(double mu_avg, double tau);
   void fractionToBoundary(double tau, double& alpha_primal, double& alpha_dual) const;
+  // Average complementarity after the steps (sol_, ds_, ...) scaled by the
+  // primal and dual step sizes (0, 0: the current one).
+  double complementarity(double alpha_primal, double alpha_dual) const;
   void trialPoint(double alpha, const double* dw, const double* ds, const double* dtl,
                   const double* dtu);
   void accept(double alpha, double alpha_dual);
@@ -209,13 +272,39 @@ class InteriorPoint::Run {
   std::vector<double> s_, st_, sl_, su_, tl_, tu_, tlt_, tut_, zsl_, zsu_, ztl_, ztu_, ds_, dtl_,
       dtu_, sig_s_, sig_tl_, sig_tu_, rtil_s_, rtil_tl_, rtil_tu_, csoc_, row_scale_, resid_;
   std::vector<double> rhs_, sol_, res_, corr_, jac_, hess_, blocks_, lam_eval_;
+  Step aff_, cen_;
   std::vector<double> saved_sol_, saved_ds_, saved_dtl_, saved_dtu_, saved_dzl_, saved_dzu_;
   std::vector<std::pair<double, double>> filter_;
+  std::vector<std::pair<double, double>> progress_;  // (objective, violation) in free mode
+  // The current average complementarity.
+  double complementarity0() const {
+    double sum = 0.0;
+    int count = 0;
+    const auto add = [&](double d, double z) {
+      sum += d * z;
+      ++count;
+    };
+    for (int i = 0; i < n_; ++i) {
+      if (has_l_[i]) add(w_[i] - xl_[i], zl_[i]);
+      if (has_u_[i]) add(xu_[i] - w_[i], zu_[i]);
+    }
+    for (int j = 0; j < m_; ++j) {
+      const Row r = row_[j];
+      if (r == Row::Inequality || r == Row::ElasticIneq) {
+        if (row_has_l_[j]) add(s_[j] - sl_[j], zsl_[j]);
+        if (row_has_u_[j]) add(su_[j] - s_[j], zsu_[j]);
+      }
+      if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j])) add(tl_[j], ztl_[j]);
+      if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j])) add(tu_[j], ztu_[j]);
+    }
+    return count > 0 ? sum / count : 0.0;
+  }
   std::vector<double> feasible_;
   bool has_feasible_ = false;
   double obj_scale_ = 1.0, f_ = 0.0, ft_ = 0.0, mu_ = 0.1, delta_w_last_ = 0.0, delta_w_ = 0.0;
   double eval_s_ = 0.0, linear_s_ = 0.0, rho_ = 1e4;
-  int inertia_fixes_ = 0;
+  int inertia_fixes_ = 0, inaccurate_solves_ = 0;
+  bool jacobian_changed_ = true;
 };
 
 // ---- classification and scaling ------------------------------------------------------
@@ -267,15 +356,17 @@ void InteriorPoint::Run::classify() {
 // Ipopt's gradient-based scaling: the objective and each row scaled down so
 // that no gradient entry exceeds nlp_scaling_max_gradient at the start.
 void InteriorPoint::Run::computeScaling() {
-  obj_scale_ = 1.0;
+  obj_scale_ = o_.obj_scaling_factor;
   std::fill(row_scale_.begin(), row_scale_.end(), 1.0);
   const double gmax = o_.nlp_scaling_max_gradient;
   if (!(gmax > 0.0)) return;
+  obj_scale_ = 1.0;
   if (!nlp_.gradient(w_.data(), grad_.data())) throwEval(nlpError("the objective gradient"));
   if (!nlp_.jacobian(w_.data(), jac_.data())) throwEval(nlpError("the constraint Jacobian"));
   double g = 0.0;
   for (int i = 0; i < n_; ++i) g = std::max(g, std::abs(grad_[i]));
   if (g > gmax) obj_scale_ = gmax / g;
+  obj_scale_ *= o_.obj_scaling_factor;
   std::vector<double>& rmax = resid_;  // work
   std::fill(rmax.begin(), rmax.end(), 0.0);
   for (size_t e = 0; e < jac_.size(); ++e)
@@ -603,21 +694,38 @@ void InteriorPoint::Run::buildRhs(const double* row_resid) {
 
 // Ipopt's inertia correction: the smallest delta_w (from the last one, scaled
 // by 1/3 or up by 8, 100 the first time) for which the recursion succeeds.
-bool InteriorPoint::Run::factorizeWithCorrection(IpmStatistics& stats) {
-  double dw = 0.0;
+bool InteriorPoint::Run::singularDefect(int interval) {
+  throw Failure{SolveStatus::Failed,
+                "riccati_ipm: interval " + std::to_string(interval) + " (knots " +
+                    std::to_string(interval) + "-" + std::to_string(interval + 1) +
+                    "): the defect's Jacobian with respect to the next knot's state is singular "
+                    "(an implicit integrator with too large a step?)"};
+}
+
+bool InteriorPoint::Run::factorizeWithCorrection(IpmStatistics& stats, double at_least) {
+  // With carry_perturbation, an iteration after a perturbed one starts from the
+  // last perturbation decreased, instead of trying none first (which fails again
+  // on a nonconvex problem and costs a factorisation).
+  const double carried = delta_w_last_ * o_.perturbation_decrease;
+  double dw = o_.carry_perturbation && delta_w_ > 0.0 && carried >= o_.min_hessian_perturbation
+                  ? carried
+                  : 0.0;
+  if (at_least > 0.0) dw = std::max(dw, at_least);
+  if (jacobian_changed_) {
+    const auto t0 = Clock::now();
+    const FactorStatus f = kkt_.linearize(blocks_.data());
+    linear_s_ += seconds(t0);
+    stats.factor_flops += kkt_.linearizeFlops();
+    if (f.kind == FactorStatus::SingularDefect) return singularDefect(f.stage);
+    jacobian_changed_ = false;
+  }
   for (int attempt = 0;; ++attempt) {
     buildDiagonals(dw);
     const auto t0 = Clock::now();
-    const FactorStatus f = kkt_.factorize(blocks_.data(), diag_.data(), gamma_.data());
+    const FactorStatus f = kkt_.factorize(diag_.data(), gamma_.data());
     linear_s_ += seconds(t0);
     ++stats.factorizations;
     stats.factor_flops += kkt_.factorFlops();
-    if (f.kind == FactorStatus::SingularDefect)
-      throw Failure{SolveStatus::Failed,
-                    "riccati_ipm: interval " + std::to_string(f.stage) + " (knots " +
-                        std::to_string(f.stage) + "-" + std::to_string(f.stage + 1) +
-                        "): the defect's Jacobian with respect to the next knot's state is "
-                        "singular (an implicit integrator with too large a step?)"};
     if (f.ok()) {
       delta_w_ = dw;
       if (dw > 0.0) delta_w_last_ = dw;
@@ -625,8 +733,9 @@ bool InteriorPoint::Run::factorizeWithCorrection(IpmStatistics& stats) {
     }
     ++inertia_fixes_;
     if (dw == 0.0)
-      dw = delta_w_last_ == 0.0 ? o_.first_hessian_perturbation
-                                : std::max(o_.min_hessian_perturbation, delta_w_last_ / 3.0);
+      dw = delta_w_last_ == 0.0
+               ? o_.first_hessian_perturbation
+               : std::max(o_.min_hessian_perturbation, delta_w_last_ * o_.perturbation_decrease);
     else
       dw *= (delta_w_last_ == 0.0 ? 100.0 : 8.0);
     if (dw > o_.max_hessian_perturbation) return false;
@@ -634,13 +743,20 @@ bool InteriorPoint::Run::factorizeWithCorrection(IpmStatistics& stats) {
 }
 
 // sol = K^-1 rhs, refined against the system without the equality regularisation.
-void InteriorPoint::Run::solveRefined(IpmStatistics& stats) {
+// Returns Ipopt's residual ratio |K x - b| / (min(|x|, 1e6 |b|) + |b|) of the
+// unregularised system at the end (max norms).
+double InteriorPoint::Run::solveRefined(IpmStatistics& stats) {
   const auto t0 = Clock::now();
   kkt_.solve(rhs_.data(), sol_.data());
   double rhs_norm = 0.0;
   for (double v : rhs_) rhs_norm = std::max(rhs_norm, std::abs(v));
-  double last = kInf;
-  for (int it = 0; it < o_.max_refinement_steps; ++it) {
+  const auto ratio = [&](double r) {
+    double x = 0.0;
+    for (double v : sol_) x = std::max(x, std::abs(v));
+    return r / (std::min(x, 1e6 * rhs_norm) + rhs_norm + 1e-300);
+  };
+  double last = kInf, result = kInf;
+  for (int it = 0;; ++it) {
     kkt_.multiply(gamma0_.data(), sol_.data(), res_.data());
     double r = 0.0;
     for (int i = 0; i < n_ + m_; ++i) {
@@ -649,17 +765,29 @@ void InteriorPoint::Run::solveRefined(IpmStatistics& stats) {
     }
     if (o_.print_level >= 2)
       std::printf("  refinement %d: residual %.3e (rhs %.3e)\n", it, r, rhs_norm);
-    if (!(r > o_.refinement_tol * std::max(1.0, rhs_norm)) || !(r < 0.5 * last)) break;
+    if (it > 0 && !(r < last)) {
+      // Diverging: back to the previous iterate, whose ratio is `result`.
+      for (int i = 0; i < n_ + m_; ++i) sol_[i] -= corr_[i];
+      break;
+    }
+    result = ratio(r);
+    if (!(result > o_.refinement_tol) || it >= o_.max_refinement_steps || !(r < 0.5 * last)) break;
     last = r;
     kkt_.solve(res_.data(), corr_.data());
     for (int i = 0; i < n_ + m_; ++i) sol_[i] += corr_[i];
     ++stats.refinement_steps;
   }
   linear_s_ += seconds(t0);
+  return result;
 }
 
 // Row-local steps (slacks, elastic variables) and the bound multipliers' steps.
 void InteriorPoint::Run::recoverSteps() {
+  recoverRowSteps();
+  recoverBoundDuals();
+}
+
+void InteriorPoint::Run::recoverRowSteps() {
   for (int j = 0; j < m_; ++j) {
     const Row r = row_[j];
     const double dl = sol_[n_ + j];
@@ -670,6 +798,9 @@ void InteriorPoint::Run::recoverSteps() {
     if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j]))
       dtu_[j] = -(rtil_tu_[j] - dl) / sig_tu_[j];
   }
+}
+
+void InteriorPoint::Run::recoverBoundDuals() {
   for (int i = 0; i < n_; ++i) {
     dzl_[i] =
         has_l_[i] ? mu_ / (w_[i] - xl_[i]) - zl_[i] - zl_[i] / (w_[i] - xl_[i]) * sol_[i] : 0.0;
@@ -722,6 +853,128 @@ void InteriorPoint::Run::fractionToBoundary(double tau, double& ap, double& ad) 
   }
 }
 
+// The quality function q(sigma) of Ipopt's oracle: the squared 2-norms, per
+// entry, of the dual and primal infeasibility scaled by (1 - alpha) and of the
+// complementarity after the step, minimised by golden section over log sigma.
+double InteriorPoint::Run::bestCentring(double mu_avg, double tau) {
+  // The current dual and primal infeasibility (squared norms per entry).
+  const Errors e = errors(0.0);
+  (void)e;
+  double dual2 = 0.0, primal2 = 0.0;
+  int nd = 0, np = 0;
+  for (int i = 0; i < n_; ++i) {
+    const double r = grad_[i] + grad_scale_[i] - zl_[i] + zu_[i];  // grad_scale_ = J' lambda
+    dual2 += r * r;
+    ++nd;
+  }
+  for (int j = 0; j < m_; ++j) {
+    if (row_[j] == Row::Inactive) continue;
+    primal2 += resid_[j] * resid_[j];
+    ++np;
+  }
+  dual2 /= std::max(1, nd);
+  primal2 /= std::max(1, np);
+  const auto quality = [&](double log_sigma) {
+    const double sigma = std::pow(10.0, log_sigma);
+    combineStep(sigma);
+    mu_ = sigma * mu_avg;
+    recoverBoundDuals();
+    double ap = 1.0, ad = 1.0;
+    fractionToBoundary(tau, ap, ad);
+    // The complementarity after the step, squared per pair.
+    double c2 = 0.0;
+    int nc = 0;
+    const auto pair = [&](double d, double dd, double z, double dz) {
+      const double v = (d + ap * dd) * (z + ad * dz);
+      c2 += v * v;
+      ++nc;
+    };
+    for (int i = 0; i < n_; ++i) {
+      if (has_l_[i]) pair(w_[i] - xl_[i], sol_[i], zl_[i], dzl_[i]);
+      if (has_u_[i]) pair(xu_[i] - w_[i], -sol_[i], zu_[i], dzu_[i]);
+    }
+    for (int j = 0; j < m_; ++j) {
+      const Row r = row_[j];
+      if (r == Row::Inequality || r == Row::ElasticIneq) {
+        if (row_has_l_[j]) {
+          const double d = s_[j] - sl_[j];
+          pair(d, ds_[j], zsl_[j], mu_ / d - zsl_[j] - zsl_[j] / d * ds_[j]);
+        }
+        if (row_has_u_[j]) {
+          const double d = su_[j] - s_[j];
+          pair(d, -ds_[j], zsu_[j], mu_ / d - zsu_[j] + zsu_[j] / d * ds_[j]);
+        }
+      }
+      if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j]))
+        pair(tl_[j], dtl_[j], ztl_[j], mu_ / tl_[j] - ztl_[j] - ztl_[j] / tl_[j] * dtl_[j]);
+      if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j]))
+        pair(tu_[j], dtu_[j], ztu_[j], mu_ / tu_[j] - ztu_[j] - ztu_[j] / tu_[j] * dtu_[j]);
+    }
+    return (1.0 - ad) * (1.0 - ad) * dual2 + (1.0 - ap) * (1.0 - ap) * primal2 +
+           c2 / std::max(1, nc);
+  };
+  const double lo0 = std::log10(1e-6), hi0 = std::log10(o_.sigma_max);
+  double lo = lo0, hi = hi0;
+  constexpr double kGolden = 0.6180339887498949;
+  double a = hi - kGolden * (hi - lo), b = lo + kGolden * (hi - lo);
+  double qa = quality(a), qb = quality(b);
+  for (int it = 0; it < 12 && hi - lo > 1e-2; ++it) {
+    if (qa < qb) {
+      hi = b;
+      b = a;
+      qb = qa;
+      a = hi - kGolden * (hi - lo);
+      qa = quality(a);
+    } else {
+      lo = a;
+      a = b;
+      qa = qb;
+      b = lo + kGolden * (hi - lo);
+      qb = quality(b);
+    }
+  }
+  double best = qa < qb ? a : b, qbest = std::min(qa, qb);
+  for (double end : {lo0, hi0}) {
+    const double q = quality(end);
+    if (q < qbest) {
+      qbest = q;
+      best = end;
+    }
+  }
+  return std::pow(10.0, best);
+}
+
+double InteriorPoint::Run::complementarity(double ap, double ad) const {
+  double sum = 0.0;
+  int count = 0;
+  const auto pair = [&](double d, double dd, double z, double dz) {
+    sum += (d + ap * dd) * (z + ad * dz);
+    ++count;
+  };
+  for (int i = 0; i < n_; ++i) {
+    if (has_l_[i]) pair(w_[i] - xl_[i], sol_[i], zl_[i], dzl_[i]);
+    if (has_u_[i]) pair(xu_[i] - w_[i], -sol_[i], zu_[i], dzu_[i]);
+  }
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    if (r == Row::Inequality || r == Row::ElasticIneq) {
+      if (row_has_l_[j]) {
+        const double d = s_[j] - sl_[j];
+        pair(d, ds_[j], zsl_[j], mu_ / d - zsl_[j] - zsl_[j] / d * ds_[j]);
+      }
+      if (row_has_u_[j]) {
+        const double d = su_[j] - s_[j];
+        pair(d, -ds_[j], zsu_[j], mu_ / d - zsu_[j] + zsu_[j] / d * ds_[j]);
+      }
+    }
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j]))
+      pair(tl_[j], dtl_[j], ztl_[j], mu_ / tl_[j] - ztl_[j] - ztl_[j] / tl_[j] * dtl_[j]);
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j]))
+      pair(tu_[j], dtu_[j], ztu_[j], mu_ / tu_[j] - ztu_[j] - ztu_[j] / tu_[j] * dtu_[j]);
+  }
+  return count > 0 ? sum / count : 0.0;
+}
+
 void InteriorPoint::Run::trialPoint(double a, const double* dw, const double* ds, const double* dtl,
                                     const double* dtu) {
   for (int i = 0; i < n_; ++i) wt_[i] = w_[i] + a * dw[i];
@@ -751,8 +1004,8 @@ void InteriorPoint::Run::accept(double ap, double ad) {
       ztl_[j] += ad * (mu_ / tl_[j] - ztl_[j] - ztl_[j] / tl_[j] * dtl_[j]);
     if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j]))
       ztu_[j] += ad * (mu_ / tu_[j] - ztu_[j] - ztu_[j] / tu_[j] * dtu_[j]);
-    lam_[j] += ap * sol_[n_ + j];
   }
+  (void)ap;
   for (int i = 0; i < n_; ++i) {
     zl_[i] += ad * dzl_[i];
     zu_[i] += ad * dzu_[i];
@@ -834,7 +1087,7 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
   o_ = options;
   SolveResult result;
   eval_s_ = linear_s_ = 0.0;
-  inertia_fixes_ = 0;
+  inertia_fixes_ = inaccurate_solves_ = 0;
   has_feasible_ = false;
   int iter = 0;
   try {
@@ -845,6 +1098,9 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
     const double theta_max = 1e4 * std::max(1.0, theta0);
     const double theta_min = 1e-4 * std::max(1.0, theta0);
     int acceptable_count = 0;
+    bool free_mode = o_.adaptive_mu;
+    progress_.clear();
+    const double mu_max = o_.mu_max_factor * std::max(complementarity0(), 1e-300);
     const double mu_floor =
         std::max(o_.mu_min, std::min(o_.tol, o_.compl_inf_tol) / (o_.barrier_tol_factor + 1.0));
     double tau = std::max(o_.tau_min, 1.0 - mu_);
@@ -884,28 +1140,80 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
         result.message = "riccati_ipm: interrupted";
         break;
       }
-      // Barrier update (monotone): as long as the barrier problem is solved well enough.
-      for (;;) {
-        if (mu_ <= mu_floor) break;
-        const Errors em = errors(mu_);
-        if (!(em.scaled <= o_.barrier_tol_factor * mu_)) break;
-        mu_ = std::max(mu_floor, std::min(o_.mu_linear_decrease * mu_,
-                                          std::pow(mu_, o_.mu_superlinear_power)));
-        tau = std::max(o_.tau_min, 1.0 - mu_);
-        filter_.clear();
+      // Monotone barrier updates (monotone strategy, or the adaptive one's fixed
+      // mode): decrease mu as long as the barrier problem is solved well enough;
+      // in fixed mode a solved barrier problem returns to free mode instead.
+      if (!free_mode) {
+        for (;;) {
+          if (mu_ <= mu_floor) break;
+          const Errors em = errors(mu_);
+          if (!(em.scaled <= o_.barrier_tol_factor * mu_)) break;
+          if (o_.adaptive_mu) {
+            free_mode = true;
+            progress_.clear();
+            break;
+          }
+          mu_ = std::max(mu_floor, std::min(o_.mu_linear_decrease * mu_,
+                                            std::pow(mu_, o_.mu_superlinear_power)));
+          tau = std::max(o_.tau_min, 1.0 - mu_);
+          filter_.clear();
+        }
       }
-      // Newton step.
-      if (!factorizeWithCorrection(stats)) {
+      // Newton step: inertia-correct, and accurate enough, else more regularised
+      // (Ipopt's residual_ratio_singular: the system is treated as singular).
+      bool factorized = factorizeWithCorrection(stats);
+      for (;;) {
+        if (!factorized) break;
+        double worst = 0.0;
+        rowResiduals(c_.data(), s_.data(), tl_.data(), tu_.data(), resid_.data());
+        if (free_mode) {
+          // The quality-function oracle (Nocedal, Waechter and Waltz): the step for
+          // mu = sigma avg(compl) is d_aff + sigma d_cen, by linearity; sigma
+          // minimises a model of the KKT error after the step with its step sizes.
+          const double mu_avg = complementarity0();
+          mu_ = 0.0;
+          buildRhs(resid_.data());
+          worst = std::max(worst, solveRefined(stats));
+          recoverRowSteps();
+          keepStep(aff_);
+          mu_ = mu_avg;
+          buildRhs(resid_.data());
+          worst = std::max(worst, solveRefined(stats));
+          recoverRowSteps();
+          keepStep(cen_);
+          for (size_t i = 0; i < cen_.sol.size(); ++i) cen_.sol[i] -= aff_.sol[i];
+          for (int j = 0; j < m_; ++j) {
+            cen_.ds[j] -= aff_.ds[j];
+            cen_.dtl[j] -= aff_.dtl[j];
+            cen_.dtu[j] -= aff_.dtu[j];
+          }
+          if (worst <= o_.residual_ratio_singular) {
+            const double sigma = bestCentring(mu_avg, tau);
+            mu_ = std::min(mu_max, std::max(mu_floor, sigma * mu_avg));
+            combineStep((mu_ / std::max(mu_avg, 1e-300)));
+            tau = std::max(o_.tau_min, 1.0 - mu_);
+            filter_.clear();
+          } else {
+            mu_ = mu_avg;
+          }
+        } else {
+          buildRhs(resid_.data());
+          worst = solveRefined(stats);
+          recoverRowSteps();
+        }
+        if (worst <= o_.residual_ratio_singular) break;
+        ++inaccurate_solves_;
+        factorized = factorizeWithCorrection(
+            stats, delta_w_ > 0.0 ? 8.0 * delta_w_ : o_.first_hessian_perturbation);
+      }
+      if (!factorized) {
         result.status = SolveStatus::Failed;
         result.message = "riccati_ipm: no Hessian regularisation up to " +
                          std::to_string(o_.max_hessian_perturbation) +
-                         " made the stage Hessians positive definite";
+                         " made the Newton system positive definite and solvable";
         break;
       }
-      rowResiduals(c_.data(), s_.data(), tl_.data(), tu_.data(), resid_.data());
-      buildRhs(resid_.data());
-      solveRefined(stats);
-      recoverSteps();
+      recoverBoundDuals();
       double ap = 1.0, ad = 1.0;
       fractionToBoundary(tau, ap, ad);
       // Filter line search.
@@ -948,6 +1256,9 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
           phi_t = barrierObjective(ft_, wt_.data(), st_.data(), tlt_.data(), tut_.data());
           ok = std::isfinite(phi_t) && std::isfinite(th_t);
         }
+        if (o_.print_level >= 2)
+          std::printf("  trial alpha %.3e: theta %.6e -> %.6e, phi %.10e -> %.10e (dphi %.3e)%s\n",
+                      alpha, th, th_t, phi, phi_t, dphi, ok ? "" : " evaluation failed");
         if (ok && acceptable_trial(alpha, th_t, phi_t, f_type)) {
           accepted = true;
           if (!f_type) filter_.push_back({(1.0 - kGammaTheta) * th, phi - kGammaPhi * th});
@@ -1004,10 +1315,36 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
       alpha_pr = alpha;
       alpha_du = ad;
       accept(alpha, ad);
-      if (!evalDerivatives()) {
+      if (!evalFirstDerivatives()) {
         result.status = SolveStatus::EvaluationError;
         result.message = nlpError("a derivative");
         break;
+      }
+      const double alpha_y = o_.alpha_for_y == IpmOptions::AlphaForY::Primal ? alpha
+                             : o_.alpha_for_y == IpmOptions::AlphaForY::Full
+                                 ? 1.0
+                                 : minDualInfeasibilityStep();
+      for (int j = 0; j < m_; ++j) lam_[j] += alpha_y * sol_[n_ + j];
+      if (!evalHessian()) {
+        result.status = SolveStatus::EvaluationError;
+        result.message = nlpError("a derivative");
+        break;
+      }
+      if (free_mode) {
+        // Progress in free mode: the new (objective, violation) must be acceptable
+        // to a filter of the previous free-mode iterates, else fixed mode.
+        const double th_new = theta(c_.data(), s_.data(), tl_.data(), tu_.data());
+        bool progress = true;
+        for (const auto& [pf, pt] : progress_)
+          if (!(f_ <= pf - kGammaPhi * pt || th_new <= (1.0 - kGammaTheta) * pt)) progress = false;
+        if (progress) {
+          progress_.push_back({f_, th_new});
+        } else {
+          free_mode = false;
+          mu_ = std::max(mu_floor, o_.adaptive_mu_monotone_init_factor * complementarity0());
+          tau = std::max(o_.tau_min, 1.0 - mu_);
+          filter_.clear();
+        }
       }
     }
   } catch (const Failure& f) {
@@ -1030,10 +1367,11 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
   if (o_.print_level >= 1)
     std::printf(
         "riccati_ipm: %d iterations, %.3f s: evaluation %.3f s, linear algebra %.3f s "
-        "(%d factorisations, %.1f Mflop each, %d refinement steps, %d inertia corrections)\n",
+        "(%d factorisations, %.1f Mflop each, %d refinement steps, %d inertia corrections, %d "
+        "inaccurate solves)\n",
         iter, result.solve_time_s, eval_s_, linear_s_, stats.factorizations,
         stats.factorizations ? 1e-6 * stats.factor_flops / stats.factorizations : 0.0,
-        stats.refinement_steps, inertia_fixes_);
+        stats.refinement_steps, inertia_fixes_, inaccurate_solves_);
   return result;
 }
 

@@ -30,7 +30,14 @@ struct IpmOptions {
   double acceptable_constr_viol_tol = 1e-2;
   double acceptable_dual_inf_tol = 1e10;
   double acceptable_compl_inf_tol = 1e-2;
-  // Barrier (monotone Fiacco-McCormick).
+  // Barrier. adaptive: Mehrotra's probing picks mu at each iteration, and the
+  // monotone (Fiacco-McCormick) rule takes over while a filter of objective
+  // and violation sees no progress (Nocedal, Waechter and Waltz 2009, as Ipopt's
+  // mu_strategy adaptive); monotone: the monotone rule only, from mu_init.
+  bool adaptive_mu = true;
+  double mu_max_factor = 1000.0;  // mu <= this times the start's complementarity
+  double adaptive_mu_monotone_init_factor = 0.8;
+  double sigma_max = 100.0;
   double mu_init = 0.1;
   double mu_min = 1e-11;
   double mu_linear_decrease = 0.2;    // kappa_mu
@@ -49,14 +56,24 @@ struct IpmOptions {
   // Linear algebra.
   double equality_regularization = 1e-8;  // delta_c of hard path equalities
   int max_refinement_steps = 10;
-  double refinement_tol = 1e-10;  // relative residual of the unregularised system
+  double refinement_tol = 1e-10;  // residual ratio at which refinement stops
+  // A step whose residual ratio stays above this is treated as singular: the
+  // regularisation grows and the system is factorised again.
+  double residual_ratio_singular = 1e-5;
   double first_hessian_perturbation = 1e-4;
+  double perturbation_decrease = 1.0 / 3.0;  // of the last perturbation, per iteration
+  bool carry_perturbation = true;
   double min_hessian_perturbation = 1e-20;
   double max_hessian_perturbation = 1e40;
   // Line search.
   int max_soc = 4;
-  // Scaling: objective and rows scaled down so no gradient exceeds this at the start.
+  // Scaling: objective and rows scaled down so no gradient exceeds this at the
+  // start, then the objective times obj_scaling_factor.
   double nlp_scaling_max_gradient = 100.0;
+  double obj_scaling_factor = 1.0;
+  // The step of the constraint multipliers: the primal step, the full step, or
+  // the one that minimises the dual infeasibility.
+  enum class AlphaForY { Primal, Full, MinDualInfeasibility } alpha_for_y = AlphaForY::Primal;
   // Parallelism and output.
   int threads = 1;
   int print_level = 0;  // 0 silent, 1 a line per iteration

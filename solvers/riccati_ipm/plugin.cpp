@@ -59,6 +59,25 @@ ParamSpec integer(const char* name, const char* def, const char* doc, double lo,
   s.type = ParamType::Int;
   return s;
 }
+void setMuStrategy(const Params& p, const std::string& key, IpmOptions& o) {
+  o.adaptive_mu = p.getString(key) == "adaptive";
+}
+void setAlphaForY(const Params& p, const std::string& key, IpmOptions& o) {
+  const std::string v = p.getString(key);
+  o.alpha_for_y = v == "primal" ? IpmOptions::AlphaForY::Primal
+                  : v == "full" ? IpmOptions::AlphaForY::Full
+                                : IpmOptions::AlphaForY::MinDualInfeasibility;
+}
+ParamSpec choice(const char* name, const char* def, const char* doc,
+                 std::vector<std::string> choices) {
+  ParamSpec s;
+  s.name = name;
+  s.type = ParamType::String;
+  s.default_value = def;
+  s.doc = doc;
+  s.choices = std::move(choices);
+  return s;
+}
 ParamSpec boolean(const char* name, const char* def, const char* doc) {
   ParamSpec s;
   s.name = name;
@@ -105,7 +124,26 @@ const std::vector<OptionSpec>& optionSpecs() {
        setDouble<&O::acceptable_dual_inf_tol>},
       {number("acceptable_compl_inf_tol", "1e-2", "Acceptable complementarity", 0, 1e20, true),
        setDouble<&O::acceptable_compl_inf_tol>},
-      {number("mu_init", "0.1", "First barrier parameter", 0, 1e6, true), setDouble<&O::mu_init>},
+      {choice("mu_strategy", "adaptive",
+              "Barrier parameter: adaptive (Mehrotra's probing at each iteration, the monotone "
+              "rule while the objective-violation filter sees no progress; Ipopt's "
+              "mu_strategy adaptive) or monotone (Fiacco-McCormick from mu_init)",
+              {"adaptive", "monotone"}),
+       setMuStrategy},
+      {number("mu_init", "0.1", "First barrier parameter of the monotone strategy", 0, 1e6, true),
+       setDouble<&O::mu_init>},
+      {number("mu_max_factor", "1000",
+              "Adaptive strategy: mu stays below this times the start's average "
+              "complementarity",
+              0, 1e20, true),
+       setDouble<&O::mu_max_factor>},
+      {number("adaptive_mu_monotone_init_factor", "0.8",
+              "Adaptive strategy: on entering the monotone mode, mu is this times the average "
+              "complementarity",
+              0, 1e6, true),
+       setDouble<&O::adaptive_mu_monotone_init_factor>},
+      {number("sigma_max", "100", "Adaptive strategy: the largest centring factor", 0, 1e6, true),
+       setDouble<&O::sigma_max>},
       {number("mu_min", "1e-11", "Smallest barrier parameter", 0, 1e6, true),
        setDouble<&O::mu_min>},
       {number("mu_linear_decrease", "0.2",
@@ -160,15 +198,30 @@ const std::vector<OptionSpec>& optionSpecs() {
       {integer("max_refinement_steps", "10", "Iterative refinement steps per Newton step", 0, 100),
        setInt<&O::max_refinement_steps>},
       {number("refinement_tol", "1e-10",
-              "Refinement stops when the residual of the unregularised system is below this, "
-              "relative to the right-hand side",
+              "Refinement stops when the residual ratio |K x - b| / (|x| + |b|) of the "
+              "unregularised system is below this",
               0, 1, true),
        setDouble<&O::refinement_tol>},
+      {number("residual_ratio_singular", "1e-5",
+              "A Newton step whose residual ratio stays above this after refinement is treated "
+              "as singular: the Hessian regularisation grows and the system is factorised again",
+              0, 1, true),
+       setDouble<&O::residual_ratio_singular>},
       {number("first_hessian_perturbation", "1e-4",
               "Inertia correction: the first multiple of the identity added to the Hessian "
               "when a stage's reduced Hessian is not positive definite",
               0, 1e10, true),
        setDouble<&O::first_hessian_perturbation>},
+      {number("perturbation_decrease", "0.333333",
+              "Inertia correction: the factor applied to the last perturbation for the next "
+              "iteration",
+              1e-6, 0.999),
+       setDouble<&O::perturbation_decrease>},
+      {boolean("carry_perturbation", "true",
+               "Inertia correction: after a perturbed iteration, start from the last "
+               "perturbation decreased instead of trying none first (one factorisation less "
+               "per iteration on nonconvex problems)"),
+       setBool<&O::carry_perturbation>},
       {number("max_hessian_perturbation", "1e40",
               "Inertia correction: the largest perturbation before the solve fails", 0, 1e300,
               true),
@@ -180,6 +233,16 @@ const std::vector<OptionSpec>& optionSpecs() {
               "this (Ipopt's gradient-based scaling); 0 turns scaling off",
               0, 1e20),
        setDouble<&O::nlp_scaling_max_gradient>},
+      {number("obj_scaling_factor", "1",
+              "The objective is multiplied by this, on top of the gradient-based scaling", 0, 1e20,
+              true),
+       setDouble<&O::obj_scaling_factor>},
+      {choice("alpha_for_y", "primal",
+              "Step of the constraint multipliers: primal (the primal step), full (1), or "
+              "min_dual_infeasibility (the step that minimises the dual infeasibility at the "
+              "new point)",
+              {"primal", "full", "min_dual_infeasibility"}),
+       setAlphaForY},
       {integer("print_level", "0",
                "0: silent; 1: a line per iteration; 2: also the refinement residuals", 0, 2),
        setInt<&O::print_level>},

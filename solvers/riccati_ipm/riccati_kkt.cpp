@@ -1,6 +1,8 @@
 #include "riccati_kkt.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace ocelot::riccati {
@@ -51,15 +53,21 @@ RiccatiKkt::RiccatiKkt(const StageLayout& layout) : L_(layout) {
     s.t.setZero(no);
     s.work.setZero(std::max(no, nxi + nu));
     if (cross) s.T.setZero(no, nxi + nu);
+    s.HxxM.setZero(nx, nu);
+    s.HuxM.setZero(nu, nu);
     if (k < N) {
       const int nxi1 = st_[k + 1].nxi;
       s.lu = Eigen::PartialPivLU<MatrixXd>(nx);
+      s.lu_work.setZero(nx);
       s.M.setZero(nx, nu);
       s.A.setZero(nxi1, nxi);
       s.B.setZero(nxi1, nu);
       s.b.setZero(nxi1);
       s.PA.setZero(nxi1, nxi);
       s.PB.setZero(nxi1, nu);
+      s.sA.reserve(nxi1, nxi);
+      s.sB.reserve(nxi1, nu);
+      s.sM.reserve(nx, nu);
     }
   }
   for (int i = 0; i < nx; ++i) (L_.initialRowOfState(i) >= 0 ? fixed0_ : free0_).push_back(i);
@@ -105,12 +113,11 @@ void RiccatiKkt::buildStageHessian(int k) {
     }
     flops += 2.0 * cols.size() * cols.size();
   }
-  factor_flops_ += flops;
+  s.flops += flops;
 }
 
-// LU of E_k and the maps of the recursion's state across interval k.
-FactorStatus RiccatiKkt::buildDynamics(int k) {
-  const int nx = L_.nx, nu = L_.nu, np = L_.np, nz = L_.nz();
+FactorStatus RiccatiKkt::factorE(int k) {
+  const int nx = L_.nx, nz = L_.nz();
   Stage& s = st_[k];
   const auto Jd = L_.defectJacobian(blocks_, k);
   s.lu.compute(Jd.block(0, nz, nx, nx));
@@ -121,37 +128,77 @@ FactorStatus RiccatiKkt::buildDynamics(int k) {
     dmax = std::max(dmax, d);
     dmin = std::min(dmin, d);
   }
+  s.flops = 2.0 / 3.0 * cube(nx);
   if (!(dmin > kSingularPivotRatio * dmax) || !std::isfinite(dmax))
     return {FactorStatus::SingularDefect, k};
-  factor_flops_ += 2.0 / 3.0 * cube(nx);
-  s.M.noalias() = -s.lu.solve(Jd.block(0, nz + nx, nx, nu));
-  factor_flops_ += 2.0 * nx * nx * nu;
+  return {};
+}
+
+void RiccatiKkt::solveE(int k, Eigen::Ref<MatrixXd> X) {
+  Stage& s = st_[k];
+  const MatrixXd& LU = s.lu.matrixLU();
+  const int n = L_.nx;
+  VectorXd& x = s.lu_work;
+  double flops = 0.0;
+  for (Index c = 0; c < X.cols(); ++c) {
+    x.noalias() = s.lu.permutationP() * X.col(c);
+    for (int j = 0; j < n; ++j) {  // unit lower triangle
+      const double xj = x(j);
+      if (xj == 0.0) continue;
+      x.tail(n - j - 1).noalias() -= xj * LU.col(j).tail(n - j - 1);
+      flops += 2.0 * (n - j - 1);
+    }
+    for (int j = n - 1; j >= 0; --j) {  // upper triangle
+      if (x(j) == 0.0) continue;
+      x(j) /= LU(j, j);
+      x.head(j).noalias() -= x(j) * LU.col(j).head(j);
+      flops += 2.0 * j + 1.0;
+    }
+    X.col(c) = x;
+  }
+  s.flops += flops;
+}
+
+// The maps of the recursion's state across interval k (after factorE of every
+// interval, since B_k reads M_{k-1}).
+void RiccatiKkt::buildDynamics(int k) {
+  const int nx = L_.nx, nu = L_.nu, np = L_.np, nz = L_.nz();
+  Stage& s = st_[k];
+  const auto Jd = L_.defectJacobian(blocks_, k);
   if (!L_.cross_coupling) {
     // y_k = -E^-1 F y_{k-1} - E^-1 (F M_{k-1} + G) u_k - E^-1 D p + E^-1 r_k.
-    s.A.topLeftCorner(nx, nx).noalias() = -s.lu.solve(Jd.block(0, 0, nx, nx));
+    s.A.topLeftCorner(nx, nx) = -Jd.block(0, 0, nx, nx);
+    solveE(k, s.A.topLeftCorner(nx, nx));
     if (np > 0) {
-      s.A.topRightCorner(nx, np).noalias() = -s.lu.solve(Jd.block(0, 2 * nz, nx, np));
+      s.A.topRightCorner(nx, np) = -Jd.block(0, 2 * nz, nx, np);
+      solveE(k, s.A.topRightCorner(nx, np));
       s.A.bottomLeftCorner(np, nx).setZero();
       s.A.bottomRightCorner(np, np).setIdentity();
     }
-    auto FMG = s.PB.topRows(nx);  // work
-    FMG = Jd.block(0, nx, nx, nu);
-    if (k > 0) FMG.noalias() += Jd.block(0, 0, nx, nx) * st_[k - 1].M;
-    s.B.topRows(nx).noalias() = -s.lu.solve(FMG);
+    auto B = s.B.topRows(nx);
+    B = -Jd.block(0, nx, nx, nu);
+    if (k > 0) {
+      const Stage& pr = st_[k - 1];
+      pr.sM.leftMultiply(Jd.block(0, 0, nx, nx), s.PB.topRows(nx), false);
+      B -= s.PB.topRows(nx);
+      s.flops += 2.0 * nx * pr.sM.nonzeros();
+    }
+    solveE(k, B);
     if (np > 0) s.B.bottomRows(np).setZero();
-    factor_flops_ += 2.0 * nx * nx * (nx + np + nu) + (k > 0 ? 2.0 * nx * nx * nu : 0.0);
   } else {
     // The next knot's (x, u, p) from its recursion state (x_k, u_k, p) and u_{k+1}.
     Stage& n = st_[k + 1];
     n.T.setZero();
-    n.T.block(0, 0, nx, nz).noalias() = -s.lu.solve(Jd.block(0, 0, nx, nz));
-    if (np > 0) n.T.block(0, nz, nx, np).noalias() = -s.lu.solve(Jd.block(0, 2 * nz, nx, np));
+    n.T.block(0, 0, nx, nz) = -Jd.block(0, 0, nx, nz);
+    solveE(k, n.T.block(0, 0, nx, nz));
+    if (np > 0) {
+      n.T.block(0, nz, nx, np) = -Jd.block(0, 2 * nz, nx, np);
+      solveE(k, n.T.block(0, nz, nx, np));
+    }
     n.T.block(0, nz + np, nx, nu) = s.M;
     n.T.block(nx, nz + np, nu, nu).setIdentity();
     if (np > 0) n.T.block(nz, nz, np, np).setIdentity();
-    factor_flops_ += 2.0 * nx * nx * (nz + np);
   }
-  return {};
 }
 
 // Q, S, R over (xi, v) from the knot's H, through the change of variables.
@@ -171,16 +218,16 @@ void RiccatiKkt::buildCostAndCross(int k) {
       s.S.rightCols(np) = H.block(nx, nz, nu, np);
     }
     if (k > 0) {
-      const MatrixXd& M = st_[k - 1].M;
       // R += M' Hxu + Hux M + M' Hxx M; S_y += M' Hxx; S_p += M' Hxp.
-      MatrixXd& T = s.Y;  // work (overwritten by the recursion): M' Hxx in its first nx columns
-      T.leftCols(nx).noalias() = M.transpose() * H.topLeftCorner(nx, nx);
-      s.S.leftCols(nx) += T.leftCols(nx);
-      s.R.noalias() += T.leftCols(nx) * M;
-      s.R.noalias() += M.transpose() * H.block(0, nx, nx, nu);
-      s.R.noalias() += H.block(nx, 0, nu, nx) * M;
-      if (np > 0) s.S.rightCols(np).noalias() += M.transpose() * H.block(0, nz, nx, np);
-      factor_flops_ += 2.0 * nx * nx * nu + 6.0 * nx * nu * nu + 2.0 * nx * nu * np;
+      const SparseBlock& M = st_[k - 1].sM;
+      M.leftMultiply(H.topLeftCorner(nx, nx), s.HxxM, false);  // Hxx M
+      s.S.leftCols(nx) += s.HxxM.transpose();
+      M.leftMultiply(H.block(nx, 0, nu, nx), s.HuxM, false);  // Hux M
+      s.R += s.HuxM;
+      s.R += s.HuxM.transpose();
+      M.transposeMultiply(s.HxxM, s.R, true);  // M' Hxx M
+      if (np > 0) M.transposeMultiply(H.block(0, nz, nx, np), s.S.rightCols(np), true);
+      s.flops += 2.0 * M.nonzeros() * (nx + 2 * nu + np);
     }
     return;
   }
@@ -210,16 +257,14 @@ void RiccatiKkt::buildCostAndCross(int k) {
       }
     }
   }
-  factor_flops_ += 2.0 * (nz + np) * (nz + np) * nzv + 1.0 * (nz + np) * nzv * nzv;
+  s.flops += 2.0 * (nz + np) * (nz + np) * nzv + 1.0 * (nz + np) * nzv * nzv;
   if (k > 0) {
     // o_{k-1}(x, u) = xi_k[0 : nz]; the cross term (T_xu z)' Hc xi[0 : nz].
     const auto Hc = L_.hessianCross(blocks_, k - 1);
     for (int c = 0; c < nz; ++c) {
-      // column c of C = T_xu' Hc (nzv x nz)
       s.work.head(nzv).noalias() = T.topRows(nz).transpose() * Hc.col(c);
       for (int r = 0; r < nzv; ++r) {
         const double v = s.work(r);
-        // Z(r, c) += v and Z(c, r) += v, with c < nz <= nxi a xi index.
         if (r < nxi) {
           s.Q(r, c) += v;
           s.Q(c, r) += v;
@@ -228,27 +273,55 @@ void RiccatiKkt::buildCostAndCross(int k) {
         }
       }
     }
-    factor_flops_ += 2.0 * nz * nz * nzv;
-  }
-  // Dynamics of the recursion state: xi_{k+1} = (x_k, u_k, p) = T z + t.
-  if (k < L_.N) {
-    s.A = T.leftCols(nxi);
-    s.B = T.rightCols(nu);
+    s.flops += 2.0 * nz * nz * nzv;
   }
 }
 
-FactorStatus RiccatiKkt::factorize(const double* blocks, const double* diag, const double* gamma) {
+FactorStatus RiccatiKkt::linearize(const double* blocks) {
   blocks_ = blocks;
+  const int N = L_.N, nx = L_.nx, nu = L_.nu, nz = L_.nz();
+  linearize_flops_ = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const FactorStatus f = factorE(k);
+    if (!f.ok()) return f;
+    Stage& s = st_[k];
+    const auto Jd = L_.defectJacobian(blocks_, k);
+    s.M = -Jd.block(0, nz + nx, nx, nu);
+    solveE(k, s.M);
+    s.sM.compress(s.M);
+  }
+  for (int k = 0; k < N; ++k) buildDynamics(k);
+  for (int k = 0; k < N; ++k) {
+    Stage& s = st_[k];
+    if (L_.cross_coupling) {
+      // Case B: A, B are the columns of the next knot's own map, built at k == 0 too.
+      if (k == 0) {
+        s.T.setZero();
+        s.T.block(0, 0, nx, nx).setIdentity();
+        s.T.block(nx, nx + L_.np, nu, nu).setIdentity();
+        if (L_.np > 0) s.T.block(nz, nx, L_.np, L_.np).setIdentity();
+      }
+      s.A = s.T.leftCols(s.nxi);
+      s.B = s.T.rightCols(nu);
+    }
+    s.sA.compress(s.A);
+    s.sB.compress(s.B);
+    linearize_flops_ += s.flops;
+  }
+  return {};
+}
+
+FactorStatus RiccatiKkt::factorize(const double* diag, const double* gamma) {
   diag_ = diag;
   gamma_ = gamma;
   factor_flops_ = 0.0;
   const int N = L_.N, nu = L_.nu;
-  for (int k = 0; k <= N; ++k) buildStageHessian(k);
-  for (int k = 0; k < N; ++k) {
-    const FactorStatus f = buildDynamics(k);
-    if (!f.ok()) return f;
+  for (int k = 0; k <= N; ++k) {
+    st_[k].flops = 0.0;
+    buildStageHessian(k);
+    buildCostAndCross(k);
+    factor_flops_ += st_[k].flops;
   }
-  for (int k = 0; k <= N; ++k) buildCostAndCross(k);
   // Backward Riccati recursion.
   for (int k = N; k >= 0; --k) {
     Stage& s = st_[k];
@@ -258,14 +331,27 @@ FactorStatus RiccatiKkt::factorize(const double* blocks, const double* diag, con
     s.L = s.R;
     if (k < N) {
       const Stage& n = st_[k + 1];
-      s.PA.noalias() = n.P * s.A;
-      s.PB.noalias() = n.P * s.B;
-      s.P.noalias() += s.A.transpose() * s.PA;
-      s.Y.noalias() += s.B.transpose() * s.PA;
-      s.L.noalias() += s.B.transpose() * s.PB;
       const double n1 = n.nxi;
-      factor_flops_ += 2.0 * n1 * n1 * nxi + 2.0 * n1 * nxi * nxi + 2.0 * n1 * n1 * nu +
-                       2.0 * nu * n1 * nxi + 2.0 * nu * nu * n1;
+      if (s.sA.dense()) {
+        s.PA.noalias() = n.P * s.A;
+        s.P.noalias() += s.A.transpose() * s.PA;
+        factor_flops_ += 2.0 * n1 * n1 * nxi + 2.0 * n1 * nxi * nxi;
+      } else {
+        s.sA.leftMultiply(n.P, s.PA, false);
+        s.sA.transposeMultiply(s.PA, s.P, true);
+        factor_flops_ += 2.0 * s.sA.nonzeros() * (n1 + nxi);
+      }
+      if (s.sB.dense()) {
+        s.PB.noalias() = n.P * s.B;
+        s.Y.noalias() += s.B.transpose() * s.PA;
+        s.L.noalias() += s.B.transpose() * s.PB;
+        factor_flops_ += 2.0 * n1 * n1 * nu + 2.0 * nu * n1 * nxi + 2.0 * nu * nu * n1;
+      } else {
+        s.sB.leftMultiply(n.P, s.PB, false);
+        s.sB.transposeMultiply(s.PA, s.Y, true);
+        s.sB.transposeMultiply(s.PB, s.L, true);
+        factor_flops_ += 2.0 * s.sB.nonzeros() * (n1 + nxi + nu);
+      }
     }
     Eigen::LLT<Eigen::Ref<MatrixXd>> llt(s.L);
     if (llt.info() != Eigen::Success) return {FactorStatus::NotPositiveDefinite, k};
@@ -312,10 +398,15 @@ void RiccatiKkt::linearTerms(int k, const double* rhs) {
     s.q.head(nx) = -g.head(nx);
     if (np > 0) s.q.tail(np) = -g.tail(np);
     s.r = -g.segment(nx, nu);
-    if (k > 0) s.r.noalias() -= st_[k - 1].M.transpose() * g.head(nx);
+    if (k > 0) {
+      // r -= M' g_x
+      s.work.head(nu).setZero();
+      st_[k - 1].sM.transposeMultiplyAdd(g.head(nx), s.work.head(nu));
+      s.r -= s.work.head(nu);
+    }
     if (k < N) {
-      for (int i = 0; i < nx; ++i) s.work(i) = rhs[n_ + L_.defectRow(k, i)];
-      s.b.head(nx).noalias() = s.lu.solve(s.work.head(nx));
+      for (int i = 0; i < nx; ++i) s.b(i) = rhs[n_ + L_.defectRow(k, i)];
+      solveE(k, s.b.head(nx));
       if (np > 0) s.b.tail(np).setZero();
     }
     return;
@@ -323,9 +414,8 @@ void RiccatiKkt::linearTerms(int k, const double* rhs) {
   // o = T z + t with t = (E_{k-1}^-1 r_{k-1}, 0, 0); linear term T' (H t - g) + cross.
   s.t.setZero();
   if (k > 0) {
-    const Stage& pr = st_[k - 1];
-    for (int i = 0; i < nx; ++i) s.work(i) = rhs[n_ + L_.defectRow(k - 1, i)];
-    s.t.head(nx).noalias() = pr.lu.solve(s.work.head(nx));
+    for (int i = 0; i < nx; ++i) s.t(i) = rhs[n_ + L_.defectRow(k - 1, i)];
+    solveE(k - 1, s.t.head(nx));
   }
   zbuf_.noalias() = s.H * s.t;
   zbuf_ -= g;
@@ -354,8 +444,8 @@ void RiccatiKkt::solve(const double* rhs, double* sol) {
       auto w = s.work.head(n.nxi);
       w = n.p;
       w.noalias() += n.P * s.b;
-      s.p.noalias() += s.A.transpose() * w;
-      rh.noalias() += s.B.transpose() * w;
+      s.sA.transposeMultiplyAdd(w, s.p);
+      s.sB.transposeMultiplyAdd(w, rh);
     }
     s.L.triangularView<Lower>().solveInPlace(rh);
     s.p.noalias() -= s.Y.transpose() * rh;
@@ -384,13 +474,13 @@ void RiccatiKkt::solve(const double* rhs, double* sol) {
     if (k < N) {
       Stage& n = st_[k + 1];
       n.xi = s.b;
-      n.xi.noalias() += s.A * s.xi;
-      n.xi.noalias() += s.B * s.v;
+      s.sA.multiplyAdd(s.xi, n.xi);
+      s.sB.multiplyAdd(s.v, n.xi);
     }
     auto o = own_.col(k);
     if (!L_.cross_coupling) {
       o.head(nx) = s.xi.head(nx);
-      if (k > 0) o.head(nx).noalias() += st_[k - 1].M * s.v;
+      if (k > 0) st_[k - 1].sM.multiplyAdd(s.v, o.head(nx));
       o.segment(nx, nu) = s.v;
       if (np > 0) o.tail(np) = st_[0].xi.tail(np);
     } else {

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "sparse_block.hpp"
 #include "stage_layout.hpp"
 
 namespace ocelot::riccati {
@@ -44,11 +45,24 @@ class RiccatiKkt {
  public:
   explicit RiccatiKkt(const StageLayout& layout);
 
-  // Factorises the system for derivative blocks `blocks` (the layout's storage),
-  // the diagonal `diag` (n) and `gamma` (m, read on path rows). The arrays must
-  // stay valid and unchanged until the next factorize (solve and multiply read
-  // them). Does not allocate.
-  FactorStatus factorize(const double* blocks, const double* diag, const double* gamma);
+  // The maps of the recursion's state across each interval, from the defect
+  // Jacobians in `blocks` (the layout's storage): the LU of each E_k and the
+  // change of variables. Once per Jacobian; the array must stay valid and
+  // unchanged until the next linearize (factorize, solve and multiply read
+  // its Hessian and Jacobian blocks). Does not allocate.
+  FactorStatus linearize(const double* blocks);
+
+  // Factorises the system for the diagonal `diag` (n) and `gamma` (m, read on
+  // path rows), with the Hessian blocks of the last linearize's array (which
+  // may have changed since). Both arrays must stay valid until the next
+  // factorize. Does not allocate.
+  FactorStatus factorize(const double* diag, const double* gamma);
+
+  // linearize then factorize.
+  FactorStatus factorize(const double* blocks, const double* diag, const double* gamma) {
+    const FactorStatus f = linearize(blocks);
+    return f.ok() ? factorize(diag, gamma) : f;
+  }
 
   // sol = K^-1 rhs for the factorised K (n + m each). Does not allocate.
   void solve(const double* rhs, double* sol);
@@ -57,7 +71,8 @@ class RiccatiKkt {
   // iterative refinement); blocks and diag of the last factorize. No allocation.
   void multiply(const double* gamma, const double* x, double* out);
 
-  // Floating-point operations of the last factorize.
+  // Floating-point operations of the last linearize and of the last factorize.
+  double linearizeFlops() const { return linearize_flops_; }
   double factorFlops() const { return factor_flops_; }
 
  private:
@@ -74,12 +89,18 @@ class RiccatiKkt {
     Eigen::MatrixXd Y;                        // L^-1 S^
     Eigen::MatrixXd K;                        // feedback gain
     Eigen::MatrixXd PA, PB;                   // work
-    Eigen::VectorXd b, q, r, p, k, xi, v, t, work;
+    Eigen::MatrixXd HxxM, HuxM;               // work of the change of variables
+    SparseBlock sA, sB, sM;                   // nonzeros of A, B and M
+    Eigen::VectorXd b, q, r, p, k, xi, v, t, work, lu_work;
+    double flops = 0.0;
   };
 
   void buildStageHessian(int k);
-  FactorStatus buildDynamics(int k);
+  FactorStatus factorE(int k);
+  void buildDynamics(int k);
   void buildCostAndCross(int k);
+  // X = E_k^-1 X in place, skipping the zeros of each column (sparse results).
+  void solveE(int k, Eigen::Ref<Eigen::MatrixXd> X);
   void linearTerms(int k, const double* rhs);
 
   const StageLayout& L_;
@@ -95,7 +116,7 @@ class RiccatiKkt {
   Eigen::MatrixXd own_;   // (nz + np) x (N + 1)
   Eigen::MatrixXd grad_;  // (nz + np) x (N + 1)
   Eigen::VectorXd lambda_next_, zbuf_, zbuf2_, pbuf_;
-  double factor_flops_ = 0.0;
+  double factor_flops_ = 0.0, linearize_flops_ = 0.0;
 };
 
 }  // namespace ocelot::riccati
