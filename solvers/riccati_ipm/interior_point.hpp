@@ -34,7 +34,7 @@ struct IpmOptions {
   // monotone (Fiacco-McCormick) rule takes over while a filter of objective
   // and violation sees no progress (Nocedal, Waechter and Waltz 2009, as Ipopt's
   // mu_strategy adaptive); monotone: the monotone rule only, from mu_init.
-  bool adaptive_mu = true;
+  bool adaptive_mu = false;
   double mu_max_factor = 1000.0;  // mu <= this times the start's complementarity
   double adaptive_mu_monotone_init_factor = 0.8;
   double sigma_max = 100.0;

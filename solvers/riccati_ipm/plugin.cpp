@@ -124,7 +124,7 @@ const std::vector<OptionSpec>& optionSpecs() {
        setDouble<&O::acceptable_dual_inf_tol>},
       {number("acceptable_compl_inf_tol", "1e-2", "Acceptable complementarity", 0, 1e20, true),
        setDouble<&O::acceptable_compl_inf_tol>},
-      {choice("mu_strategy", "adaptive",
+      {choice("mu_strategy", "monotone",
               "Barrier parameter: adaptive (Mehrotra's probing at each iteration, the monotone "
               "rule while the objective-violation filter sees no progress; Ipopt's "
               "mu_strategy adaptive) or monotone (Fiacco-McCormick from mu_init)",

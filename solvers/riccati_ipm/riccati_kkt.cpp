@@ -55,6 +55,8 @@ RiccatiKkt::RiccatiKkt(const StageLayout& layout) : L_(layout) {
     if (cross) s.T.setZero(no, nxi + nu);
     s.HxxM.setZero(nx, nu);
     s.HuxM.setZero(nu, nu);
+    s.XT.setZero(no + nu, no + nu);
+    s.TMP.setZero(no + nu, no + nu);
     if (k < N) {
       const int nxi1 = st_[k + 1].nxi;
       s.lu = Eigen::PartialPivLU<MatrixXd>(nx);
@@ -68,6 +70,8 @@ RiccatiKkt::RiccatiKkt(const StageLayout& layout) : L_(layout) {
       s.sA.reserve(nxi1, nxi);
       s.sB.reserve(nxi1, nu);
       s.sM.reserve(nx, nu);
+      s.sL.reserve(nx, nx);
+      s.sU.reserve(nx, nx);
     }
   }
   for (int i = 0; i < nx; ++i) (L_.initialRowOfState(i) >= 0 ? fixed0_ : free0_).push_back(i);
@@ -131,6 +135,8 @@ FactorStatus RiccatiKkt::factorE(int k) {
   s.flops = 2.0 / 3.0 * cube(nx);
   if (!(dmin > kSingularPivotRatio * dmax) || !std::isfinite(dmax))
     return {FactorStatus::SingularDefect, k};
+  s.sL.compressTriangle(U, true);
+  s.sU.compressTriangle(U, false);
   return {};
 }
 
@@ -142,17 +148,20 @@ void RiccatiKkt::solveE(int k, Eigen::Ref<MatrixXd> X) {
   double flops = 0.0;
   for (Index c = 0; c < X.cols(); ++c) {
     x.noalias() = s.lu.permutationP() * X.col(c);
+    // Column-oriented substitutions over the factors' nonzeros only: a sparse
+    // right-hand side stays sparse.
     for (int j = 0; j < n; ++j) {  // unit lower triangle
       const double xj = x(j);
       if (xj == 0.0) continue;
-      x.tail(n - j - 1).noalias() -= xj * LU.col(j).tail(n - j - 1);
-      flops += 2.0 * (n - j - 1);
+      for (int e = s.sL.begin(j); e < s.sL.end(j); ++e) x(s.sL.index(e)) -= s.sL.value(e) * xj;
+      flops += 2.0 * (s.sL.end(j) - s.sL.begin(j));
     }
     for (int j = n - 1; j >= 0; --j) {  // upper triangle
       if (x(j) == 0.0) continue;
       x(j) /= LU(j, j);
-      x.head(j).noalias() -= x(j) * LU.col(j).head(j);
-      flops += 2.0 * j + 1.0;
+      const double xj = x(j);
+      for (int e = s.sU.begin(j); e < s.sU.end(j); ++e) x(s.sU.index(e)) -= s.sU.value(e) * xj;
+      flops += 2.0 * (s.sU.end(j) - s.sU.begin(j)) + 1.0;
     }
     X.col(c) = x;
   }
@@ -225,8 +234,8 @@ void RiccatiKkt::buildCostAndCross(int k) {
       M.leftMultiply(H.block(nx, 0, nu, nx), s.HuxM, false);  // Hux M
       s.R += s.HuxM;
       s.R += s.HuxM.transpose();
-      M.transposeMultiply(s.HxxM, s.R, true);  // M' Hxx M
-      if (np > 0) M.transposeMultiply(H.block(0, nz, nx, np), s.S.rightCols(np), true);
+      M.transposeMultiply(s.HxxM, s.R, true, s.XT, s.TMP);  // M' Hxx M
+      if (np > 0) M.transposeMultiply(H.block(0, nz, nx, np), s.S.rightCols(np), true, s.XT, s.TMP);
       s.flops += 2.0 * M.nonzeros() * (nx + 2 * nu + np);
     }
     return;
@@ -338,7 +347,7 @@ FactorStatus RiccatiKkt::factorize(const double* diag, const double* gamma) {
         factor_flops_ += 2.0 * n1 * n1 * nxi + 2.0 * n1 * nxi * nxi;
       } else {
         s.sA.leftMultiply(n.P, s.PA, false);
-        s.sA.transposeMultiply(s.PA, s.P, true);
+        s.sA.transposeMultiply(s.PA, s.P, true, s.XT, s.TMP);
         factor_flops_ += 2.0 * s.sA.nonzeros() * (n1 + nxi);
       }
       if (s.sB.dense()) {
@@ -348,8 +357,8 @@ FactorStatus RiccatiKkt::factorize(const double* diag, const double* gamma) {
         factor_flops_ += 2.0 * n1 * n1 * nu + 2.0 * nu * n1 * nxi + 2.0 * nu * nu * n1;
       } else {
         s.sB.leftMultiply(n.P, s.PB, false);
-        s.sB.transposeMultiply(s.PA, s.Y, true);
-        s.sB.transposeMultiply(s.PB, s.L, true);
+        s.sB.transposeMultiply(s.PA, s.Y, true, s.XT, s.TMP);
+        s.sB.transposeMultiply(s.PB, s.L, true, s.XT, s.TMP);
         factor_flops_ += 2.0 * s.sB.nonzeros() * (n1 + nxi + nu);
       }
     }

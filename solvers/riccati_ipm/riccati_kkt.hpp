@@ -90,7 +90,9 @@ class RiccatiKkt {
     Eigen::MatrixXd K;                        // feedback gain
     Eigen::MatrixXd PA, PB;                   // work
     Eigen::MatrixXd HxxM, HuxM;               // work of the change of variables
+    Eigen::MatrixXd XT, TMP;                  // work of the sparse transposed products
     SparseBlock sA, sB, sM;                   // nonzeros of A, B and M
+    SparseBlock sL, sU;                       // of the LU factors of E_k
     Eigen::VectorXd b, q, r, p, k, xi, v, t, work, lu_work;
     double flops = 0.0;
   };

@@ -41,7 +41,32 @@ class SparseBlock {
     dense_ = nnz > kDenseFraction * rows_ * cols_;
   }
 
+  // The strict lower (or upper) triangle's nonzeros of square `m`.
+  template <class Derived>
+  void compressTriangle(const Eigen::MatrixBase<Derived>& m, bool lower) {
+    int nnz = 0;
+    for (int j = 0; j < cols_; ++j) {
+      start_[j] = nnz;
+      const int i0 = lower ? j + 1 : 0, i1 = lower ? rows_ : j;
+      for (int i = i0; i < i1; ++i) {
+        const double v = m(i, j);
+        if (v != 0.0) {
+          index_[nnz] = i;
+          value_[nnz] = v;
+          ++nnz;
+        }
+      }
+    }
+    start_[cols_] = nnz;
+    dense_ = nnz > kDenseFraction * rows_ * cols_;
+  }
+
   bool dense() const { return dense_; }
+  // Column j's nonzeros: rows index(e), values value(e) for e in [begin(j), end(j)).
+  int begin(int j) const { return start_[j]; }
+  int end(int j) const { return start_[j + 1]; }
+  int index(int e) const { return index_[e]; }
+  double value(int e) const { return value_[e]; }
   int nonzeros() const { return start_[cols_]; }
 
   // out (r x cols) = X (r x rows) * S, or out += when `add`.
@@ -51,16 +76,21 @@ class SparseBlock {
     for (int j = 0; j < cols_; ++j)
       for (int e = start_[j]; e < start_[j + 1]; ++e) out.col(j) += value_[e] * x.col(index_[e]);
   }
-  // out (cols x c) = S' * X (rows x c), or out += when `add`.
+  // out (cols x c) = S' * X (rows x c), or out += when `add`. `xt` and `tmp`
+  // are work of at least c x rows and c x cols: (S' X)' = X' S is built from
+  // contiguous columns of X', then added transposed.
   template <class X, class Out>
-  void transposeMultiply(const X& x, Out&& out, bool add) const {
-    const int c = static_cast<int>(x.cols());
-    for (int k = 0; k < c; ++k)
-      for (int j = 0; j < cols_; ++j) {
-        double s = add ? out(j, k) : 0.0;
-        for (int e = start_[j]; e < start_[j + 1]; ++e) s += value_[e] * x(index_[e], k);
-        out(j, k) = s;
-      }
+  void transposeMultiply(const X& x, Out&& out, bool add, Eigen::MatrixXd& xt,
+                         Eigen::MatrixXd& tmp) const {
+    const Eigen::Index c = x.cols();
+    auto xT = xt.topLeftCorner(c, rows_);
+    auto t = tmp.topLeftCorner(c, cols_);
+    xT = x.transpose();
+    leftMultiply(xT, t, false);
+    if (add)
+      out += t.transpose();
+    else
+      out = t.transpose();
   }
   // y += S x (vectors).
   template <class V, class Y>
