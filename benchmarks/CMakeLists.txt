@@ -33,6 +33,13 @@ if(TARGET ocelot_core AND TARGET ocelot_walking)
     COMMAND sh -c "out=$($<TARGET_FILE:bench_mpc_walking> --repeat 0 2>&1); test $? -eq 2 && echo \"$out\" | grep -q 'from 1 to 100'")
 endif()
 
+# --- the cold first walking horizon, each solver in turn: cost per iteration and ratio ----
+if(TARGET ocelot_core AND TARGET ocelot_walking)
+  add_executable(bench_first_horizon first_horizon.cpp)
+  target_link_libraries(bench_first_horizon PRIVATE ocelot_core ocelot_walking)
+  target_compile_definitions(bench_first_horizon PRIVATE OCELOT_SOURCE_DIR="${OCELOT_BENCH_SOURCE_ROOT}")
+endif()
+
 # --- MUMPS call counter (LD_PRELOAD): factorisations per Ipopt iteration ------------------
 find_path(OCELOT_DMUMPS_C_INCLUDE dmumps_c.h)
 if(OCELOT_DMUMPS_C_INCLUDE)

@@ -262,6 +262,53 @@ struct PluginEntry {
   Params params;
 };
 
+// The entry's parameters with its settings blocks resolved. A key that names
+// another plugin class of the same kind holds that plugin's settings, so a
+// config can carry the settings of alternatives and switch with one `plugin:`
+// (solver: {plugin: riccati_ipm, riccati_ipm: {...}, ipopt: {...}}). The
+// selected plugin's block joins the entry's keys (a key given in both places
+// is an error); every other block is checked against its own plugin's schema.
+YAML::Node pluginSettings(const Config& c, const YAML::Node& node, PluginKind kind,
+                          const std::string& slot, const PluginEntry& e, PluginRegistry& registry) {
+  std::vector<std::pair<std::string, YAML::Node>> blocks;
+  for (const auto& item : node) {
+    if (!item.first.IsScalar()) continue;  // validateParams reports it
+    const std::string key = item.first.Scalar();
+    if (key != "plugin" && key != "name" && !e.cls->schema.find(key) && registry.has(kind, key))
+      blocks.emplace_back(key, item.second);
+  }
+  if (blocks.empty()) return node;
+  // Keys are moved with their nodes, so that errors keep their file:line:column.
+  YAML::Node out(YAML::NodeType::Map);
+  for (const auto& item : node) {
+    bool is_block = false;
+    for (const auto& b : blocks)
+      is_block = is_block || (item.first.IsScalar() && item.first.Scalar() == b.first);
+    if (!is_block) out.force_insert(item.first, item.second);
+  }
+  for (const auto& [name, block] : blocks) {
+    const std::string where = slot + ": settings block '" + name + "'";
+    if (!block.IsMap()) fail(c, block, where + " must be a map of that plugin's parameters");
+    if (name == e.plugin) {
+      for (const auto& item : block) {
+        const std::string key = item.first.as<std::string>();
+        bool given = false;
+        for (const auto& o : out) given = given || o.first.Scalar() == key;
+        if (given)
+          fail(c, item.first,
+               slot + ": '" + key + "' is given both in the entry and in its block '" + name + "'");
+        out.force_insert(item.first, item.second);
+      }
+    } else {
+      const PluginClass& other = registry.get(kind, name, loc(c, block) + ": " + slot);
+      validateParams(other.schema, block, c.file,
+                     pluginKindName(kind) + std::string(" plugin '") + name + "' (" + where + ")",
+                     {});
+    }
+  }
+  return out;
+}
+
 PluginEntry resolveEntry(const Config& c, const YAML::Node& node, PluginKind kind,
                          const std::string& slot, PluginRegistry& registry,
                          const std::vector<std::string>& reserved, std::set<std::string>& names,
@@ -288,7 +335,8 @@ PluginEntry resolveEntry(const Config& c, const YAML::Node& node, PluginKind kin
   all_reserved.push_back("name");
   const std::string context = pluginKindName(kind) + std::string(" plugin '") + e.plugin + "'" +
                               (e.instance != e.plugin ? " (instance '" + e.instance + "')" : "");
-  e.params = validateParams(e.cls->schema, node, c.file, context, all_reserved);
+  e.params = validateParams(e.cls->schema, pluginSettings(c, node, kind, slot, e, registry), c.file,
+                            context, all_reserved);
   return e;
 }
 

@@ -661,6 +661,7 @@ class IpoptSolver final : public NlpSolver {
 
     Ipopt::ApplicationReturnStatus status;
     const double mumps_seconds_before = ipopt::mumpsSeconds();
+    const ipopt::MumpsFactorizations factorizations_before = ipopt::mumpsFactorizations();
     try {
       // Ipopt's objects, and with them MUMPS's instance whose analysis the
       // plugin keeps, survive only a re-optimisation. It re-reads the options,
@@ -686,6 +687,12 @@ class IpoptSolver final : public NlpSolver {
     // phases (Ipopt 3.11 times the restoration phase on another IpoptData) and
     // the multiplier initialisation, which PDSystemSolverTotal misses.
     result.linear_solver_time_s = ipopt::mumpsSeconds() - mumps_seconds_before;
+    const ipopt::MumpsFactorizations factorizations = ipopt::mumpsFactorizations();
+    result.factorizations = static_cast<int>(factorizations.count - factorizations_before.count);
+    result.factorization_time_s = factorizations.seconds - factorizations_before.seconds;
+    result.linear_solver_flops = factorizations.flops - factorizations_before.flops;
+    result.linearizations = adapter_->iterations() + 1;
+    result.qp_iterations = adapter_->iterations();
     result.iterations = adapter_->iterations();
     describeOutcome(status, nlp, start, result);
     return result;

@@ -98,6 +98,9 @@ std::mutex g_mutex;
 std::vector<Analysis> g_analyses;
 std::atomic<long> g_analysed{0}, g_reused{0};
 thread_local long long g_mumps_nanoseconds = 0;  // per thread: solves may run side by side
+thread_local long g_factorizations = 0;
+thread_local long long g_factor_nanoseconds = 0;
+thread_local double g_factor_flops = 0.0;
 thread_local int g_reuse_scopes = 0;
 
 void forget(const DMUMPS_STRUC_C* instance) {
@@ -144,6 +147,10 @@ MumpsAnalysisCounts mumpsAnalysisCounts() {
   return {g_analysed.load(), g_reused.load()};
 }
 
+MumpsFactorizations mumpsFactorizations() {
+  return {g_factorizations, 1e-9 * static_cast<double>(g_factor_nanoseconds), g_factor_flops};
+}
+
 double mumpsSeconds() {
   return 1e-9 * static_cast<double>(g_mumps_nanoseconds);
 }
@@ -179,9 +186,15 @@ extern "C" __attribute__((visibility("default"))) void dmumps_c(DMUMPS_STRUC_C* 
   if (job == kInit) forget(id);  // a new instance may sit where an old one was
   const auto t0 = std::chrono::steady_clock::now();
   real(id);
-  g_mumps_nanoseconds +=
+  const long long ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
           .count();
+  g_mumps_nanoseconds += ns;
+  if (job == 2 || job == 4 || job == 5 || job == 6) {  // each factorises
+    ++g_factorizations;
+    g_factor_nanoseconds += ns;
+    if (id->info[0] >= 0) g_factor_flops += id->rinfog[2];  // RINFOG(3): elimination flops
+  }
   if (job == kEnd) forget(id);
   if (job == kAnalysis || job == 4 || job == 6) {  // 4 and 6 analyse too
     ++g_analysed;

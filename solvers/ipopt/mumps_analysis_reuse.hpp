@@ -48,4 +48,13 @@ MumpsAnalysisCounts mumpsAnalysisCounts();
 // runs on another IpoptData; this clock does not.
 double mumpsSeconds();
 
+// The calling thread's MUMPS factorisations (jobs 2, 4, 5, 6) since the plugin
+// was loaded: their count, wall time and elimination flops (RINFOG(3)).
+struct MumpsFactorizations {
+  long count = 0;
+  double seconds = 0.0;
+  double flops = 0.0;
+};
+MumpsFactorizations mumpsFactorizations();
+
 }  // namespace ocelot::ipopt

@@ -302,7 +302,7 @@ class InteriorPoint::Run {
   std::vector<double> feasible_;
   bool has_feasible_ = false;
   double obj_scale_ = 1.0, f_ = 0.0, ft_ = 0.0, mu_ = 0.1, delta_w_last_ = 0.0, delta_w_ = 0.0;
-  double eval_s_ = 0.0, linear_s_ = 0.0, rho_ = 1e4;
+  double eval_s_ = 0.0, linear_s_ = 0.0, factor_s_ = 0.0, rho_ = 1e4;
   int inertia_fixes_ = 0, inaccurate_solves_ = 0;
   bool jacobian_changed_ = true;
 };
@@ -706,15 +706,20 @@ bool InteriorPoint::Run::factorizeWithCorrection(IpmStatistics& stats, double at
   // With carry_perturbation, an iteration after a perturbed one starts from the
   // last perturbation decreased, instead of trying none first (which fails again
   // on a nonconvex problem and costs a factorisation).
+  const bool knots = o_.inertia_correction == IpmOptions::InertiaCorrection::Knot;
+  kkt_.setKnotRegularization(knots, o_.first_hessian_perturbation, o_.max_hessian_perturbation);
+  if (knots && at_least == 0.0) kkt_.newKnotRegularization(o_.perturbation_decrease);
   const double carried = delta_w_last_ * o_.perturbation_decrease;
-  double dw = o_.carry_perturbation && delta_w_ > 0.0 && carried >= o_.min_hessian_perturbation
-                  ? carried
-                  : 0.0;
+  double dw =
+      !knots && o_.carry_perturbation && delta_w_ > 0.0 && carried >= o_.min_hessian_perturbation
+          ? carried
+          : 0.0;
   if (at_least > 0.0) dw = std::max(dw, at_least);
   if (jacobian_changed_) {
     const auto t0 = Clock::now();
     const FactorStatus f = kkt_.linearize(blocks_.data());
     linear_s_ += seconds(t0);
+    factor_s_ += seconds(t0);
     stats.factor_flops += kkt_.linearizeFlops();
     if (f.kind == FactorStatus::SingularDefect) return singularDefect(f.stage);
     jacobian_changed_ = false;
@@ -724,6 +729,7 @@ bool InteriorPoint::Run::factorizeWithCorrection(IpmStatistics& stats, double at
     const auto t0 = Clock::now();
     const FactorStatus f = kkt_.factorize(diag_.data(), gamma_.data());
     linear_s_ += seconds(t0);
+    factor_s_ += seconds(t0);
     ++stats.factorizations;
     stats.factor_flops += kkt_.factorFlops();
     if (f.ok()) {
@@ -1039,13 +1045,12 @@ void InteriorPoint::Run::accept(double ap, double ad) {
 void InteriorPoint::Run::printIteration(int iter, double f, const Errors& e, double ad, double ap,
                                         char kind) const {
   if (o_.print_level < 1) return;
+  const double reg = std::max(delta_w_, kkt_.maxKnotRegularization());
   if (iter % 10 == 0)
     std::printf("iter    objective    inf_pr   inf_du lg(mu)  lg(rg) alpha_du alpha_pr ls\n");
   std::printf("%4d %14.7e %8.2e %8.2e %6.1f %7s %8.2e %8.2e %c\n", iter, f / obj_scale_,
               e.primal_unscaled, e.dual_unscaled, std::log10(mu_),
-              delta_w_ > 0
-                  ? std::to_string(static_cast<int>(std::round(std::log10(delta_w_)))).c_str()
-                  : "-",
+              reg > 0 ? std::to_string(static_cast<int>(std::round(std::log10(reg)))).c_str() : "-",
               ad, ap, kind);
   std::fflush(stdout);
 }
@@ -1086,7 +1091,7 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
   const auto t_start = Clock::now();
   o_ = options;
   SolveResult result;
-  eval_s_ = linear_s_ = 0.0;
+  eval_s_ = linear_s_ = factor_s_ = 0.0;
   inertia_fixes_ = inaccurate_solves_ = 0;
   has_feasible_ = false;
   int iter = 0;
@@ -1363,6 +1368,10 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
   if (has_feasible_ && result.status != SolveStatus::Success) result.last_feasible_x = feasible_;
   result.eval_time_s = eval_s_;
   result.linear_solver_time_s = linear_s_;
+  result.factorization_time_s = factor_s_;
+  result.factorizations = stats.factorizations;
+  result.linearizations = iter + 1;
+  result.qp_iterations = iter;
   result.solve_time_s = seconds(t_start);
   if (o_.print_level >= 1)
     std::printf(
@@ -1371,7 +1380,7 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
         "inaccurate solves)\n",
         iter, result.solve_time_s, eval_s_, linear_s_, stats.factorizations,
         stats.factorizations ? 1e-6 * stats.factor_flops / stats.factorizations : 0.0,
-        stats.refinement_steps, inertia_fixes_, inaccurate_solves_);
+        stats.refinement_steps, inertia_fixes_ + kkt_.knotRegularizations(), inaccurate_solves_);
   return result;
 }
 

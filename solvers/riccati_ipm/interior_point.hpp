@@ -60,6 +60,10 @@ struct IpmOptions {
   // A step whose residual ratio stays above this is treated as singular: the
   // regularisation grows and the system is factorised again.
   double residual_ratio_singular = 1e-5;
+  // Inertia correction: knot (regularise only the knots whose reduced Hessian
+  // is not positive definite, redoing just those) or global (Ipopt's delta_w I
+  // on the whole Hessian, refactorising everything).
+  enum class InertiaCorrection { Knot, Global } inertia_correction = InertiaCorrection::Global;
   double first_hessian_perturbation = 1e-4;
   double perturbation_decrease = 1.0 / 3.0;  // of the last perturbation, per iteration
   bool carry_perturbation = true;

@@ -62,6 +62,10 @@ ParamSpec integer(const char* name, const char* def, const char* doc, double lo,
 void setMuStrategy(const Params& p, const std::string& key, IpmOptions& o) {
   o.adaptive_mu = p.getString(key) == "adaptive";
 }
+void setInertiaCorrection(const Params& p, const std::string& key, IpmOptions& o) {
+  o.inertia_correction = p.getString(key) == "knot" ? IpmOptions::InertiaCorrection::Knot
+                                                    : IpmOptions::InertiaCorrection::Global;
+}
 void setAlphaForY(const Params& p, const std::string& key, IpmOptions& o) {
   const std::string v = p.getString(key);
   o.alpha_for_y = v == "primal" ? IpmOptions::AlphaForY::Primal
@@ -207,6 +211,13 @@ const std::vector<OptionSpec>& optionSpecs() {
               "as singular: the Hessian regularisation grows and the system is factorised again",
               0, 1, true),
        setDouble<&O::residual_ratio_singular>},
+      {choice("inertia_correction", "global",
+              "When a knot's reduced Hessian is not positive definite: knot (add a multiple "
+              "of the identity to that knot's control Hessian and redo only that knot; the next "
+              "iteration tries none first, then the last one decreased) or global (Ipopt's: "
+              "a multiple of the identity on the whole Hessian, everything factorised again)",
+              {"knot", "global"}),
+       setInertiaCorrection},
       {number("first_hessian_perturbation", "1e-4",
               "Inertia correction: the first multiple of the identity added to the Hessian "
               "when a stage's reduced Hessian is not positive definite",

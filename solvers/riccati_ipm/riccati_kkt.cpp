@@ -77,6 +77,10 @@ RiccatiKkt::RiccatiKkt(const StageLayout& layout) : L_(layout) {
   for (int i = 0; i < nx; ++i) (L_.initialRowOfState(i) >= 0 ? fixed0_ : free0_).push_back(i);
   for (int i = 0; i < np; ++i) free0_.push_back(nx + i);
   P0ff_.setZero(static_cast<Index>(free0_.size()), static_cast<Index>(free0_.size()));
+  P0ff_copy_ = P0ff_;
+  knot_reg_.assign(N + 1, 0.0);
+  last_reg_.assign(N + 1, 0.0);
+  for (Stage& s : st_) s.Rhat.setZero(nu, nu);
   rhs_free_.setZero(static_cast<Index>(free0_.size()));
   own_.setZero(no, N + 1);
   grad_.setZero(no, N + 1);
@@ -362,17 +366,36 @@ FactorStatus RiccatiKkt::factorize(const double* diag, const double* gamma) {
         factor_flops_ += 2.0 * s.sB.nonzeros() * (n1 + nxi + nu);
       }
     }
-    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(s.L);
-    if (llt.info() != Eigen::Success) return {FactorStatus::NotPositiveDefinite, k};
-    for (int i = 0; i < nu; ++i)
-      if (!std::isfinite(s.L(i, i))) return {FactorStatus::NotPositiveDefinite, k};
+    // The reduced Hessian R^ must be positive definite. With knot
+    // regularisation, a failed Cholesky is retried with R^ + delta_k I
+    // (delta_k ||u_k||^2 added to the objective): only this knot is redone.
+    double& reg = knot_reg_[k];
+    if (reg > 0.0) s.L.diagonal().array() += reg;
+    for (;;) {
+      bool ok = true;
+      s.Rhat = s.L;
+      {
+        Eigen::LLT<Eigen::Ref<MatrixXd>> llt(s.L);
+        ok = llt.info() == Eigen::Success;
+        for (int i = 0; ok && i < nu; ++i) ok = std::isfinite(s.L(i, i));
+      }
+      factor_flops_ += cube(nu) / 3.0;
+      if (ok) break;
+      if (!knot_regularization_) return {FactorStatus::NotPositiveDefinite, k};
+      const double next = reg == 0.0 ? std::max(first_knot_reg_, last_reg_[k]) : 8.0 * reg;
+      if (!(next <= max_knot_reg_)) return {FactorStatus::NotPositiveDefinite, k};
+      s.L = s.Rhat;
+      s.L.diagonal().array() += next - reg;
+      reg = next;
+      ++knot_reg_count_;
+    }
     s.L.triangularView<Eigen::StrictlyUpper>().setZero();
     s.L.triangularView<Lower>().solveInPlace(s.Y);
     s.P.noalias() -= s.Y.transpose() * s.Y;
     s.K = s.Y;
     s.L.transpose().triangularView<Eigen::Upper>().solveInPlace(s.K);
     s.K = -s.K;
-    factor_flops_ += cube(nu) / 3.0 + 2.0 * nu * nu * nxi + 2.0 * nxi * nxi * nu;
+    factor_flops_ += 2.0 * nu * nu * nxi + 2.0 * nxi * nxi * nu;
   }
   // Knot 0: the free initial states and the parameters are optimised over P_0.
   const Stage& s0 = st_[0];
@@ -380,9 +403,21 @@ FactorStatus RiccatiKkt::factorize(const double* diag, const double* gamma) {
   for (int a = 0; a < nf; ++a)
     for (int b = 0; b < nf; ++b) P0ff_(a, b) = s0.P(free0_[a], free0_[b]);
   if (nf > 0) {
-    Eigen::LLT<Eigen::Ref<MatrixXd>> llt(P0ff_);
-    if (llt.info() != Eigen::Success) return {FactorStatus::NotPositiveDefinite, 0};
-    factor_flops_ += cube(nf) / 3.0;
+    double& reg = free_reg_;
+    if (reg > 0.0) P0ff_.diagonal().array() += reg;
+    for (;;) {
+      P0ff_copy_ = P0ff_;
+      Eigen::LLT<Eigen::Ref<MatrixXd>> llt(P0ff_);
+      factor_flops_ += cube(nf) / 3.0;
+      if (llt.info() == Eigen::Success) break;
+      if (!knot_regularization_) return {FactorStatus::NotPositiveDefinite, 0};
+      const double next = reg == 0.0 ? std::max(first_knot_reg_, last_free_reg_) : 8.0 * reg;
+      if (!(next <= max_knot_reg_)) return {FactorStatus::NotPositiveDefinite, 0};
+      P0ff_ = P0ff_copy_;
+      P0ff_.diagonal().array() += next - reg;
+      reg = next;
+      ++knot_reg_count_;
+    }
   }
   return {};
 }
@@ -584,6 +619,15 @@ void RiccatiKkt::multiply(const double* gamma, const double* x, double* out) {
     for (int i = 0; i < np; ++i) out[L_.parameterVariable(i)] += pbuf_(i);
   }
   for (int v = 0; v < n_; ++v) out[v] += diag_[v] * x[v];
+  // The knots' regularisation: delta_k ||u_k||^2, and on the free initial states and parameters.
+  for (int k = 0; k <= N; ++k)
+    if (knot_reg_[k] > 0.0)
+      for (int l = nx; l < nz; ++l) out[L_.variable(k, l)] += knot_reg_[k] * x[L_.variable(k, l)];
+  if (free_reg_ > 0.0)
+    for (int f : free0_) {
+      const int var = f < nx ? L_.variable(0, f) : L_.parameterVariable(f - nx);
+      out[var] += free_reg_ * x[var];
+    }
   // Defects.
   for (int k = 0; k < N; ++k) {
     const auto Jd = L_.defectJacobian(blocks_, k);

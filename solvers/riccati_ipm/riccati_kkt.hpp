@@ -27,6 +27,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,35 @@ class RiccatiKkt {
   // iterative refinement); blocks and diag of the last factorize. No allocation.
   void multiply(const double* gamma, const double* x, double* out);
 
+  // Knot regularisation: when a knot's reduced Hessian is not positive
+  // definite, delta_k I is added to it (delta_k ||u_k||^2 to the objective;
+  // for knot 0's free states and parameters, to theirs), from `first` and
+  // growing by 8 up to `max`; only that knot is factorised again. Off:
+  // factorize reports NotPositiveDefinite instead (the caller regularises).
+  void setKnotRegularization(bool on, double first, double max) {
+    knot_regularization_ = on;
+    first_knot_reg_ = first;
+    max_knot_reg_ = max;
+  }
+  // A new Newton system: each knot is first tried unregularised, and a knot
+  // that needs it starts from its last regularisation times `decrease`.
+  void newKnotRegularization(double decrease) {
+    for (size_t k = 0; k < knot_reg_.size(); ++k) {
+      last_reg_[k] = knot_reg_[k] * decrease;
+      knot_reg_[k] = 0.0;
+    }
+    last_free_reg_ = free_reg_ * decrease;
+    free_reg_ = 0.0;
+  }
+  double maxKnotRegularization() const {
+    double m = free_reg_;
+    for (double r : knot_reg_) m = std::max(m, r);
+    return m;
+  }
+  int knotRegularizations() const { return knot_reg_count_; }
+  double knotRegularization(int k) const { return knot_reg_[k]; }
+  double freeStateRegularization() const { return free_reg_; }
+
   // Floating-point operations of the last linearize and of the last factorize.
   double linearizeFlops() const { return linearize_flops_; }
   double factorFlops() const { return factor_flops_; }
@@ -86,6 +116,7 @@ class RiccatiKkt {
     Eigen::MatrixXd Q, S, R;                  // stage cost over (xi, v)
     Eigen::MatrixXd P;                        // cost-to-go Hessian at xi_k
     Eigen::MatrixXd L;                        // Cholesky factor of the reduced Hessian R^
+    Eigen::MatrixXd Rhat;                     // R^ before its factorisation (regularised retry)
     Eigen::MatrixXd Y;                        // L^-1 S^
     Eigen::MatrixXd K;                        // feedback gain
     Eigen::MatrixXd PA, PB;                   // work
@@ -119,6 +150,12 @@ class RiccatiKkt {
   Eigen::MatrixXd grad_;  // (nz + np) x (N + 1)
   Eigen::VectorXd lambda_next_, zbuf_, zbuf2_, pbuf_;
   double factor_flops_ = 0.0, linearize_flops_ = 0.0;
+  bool knot_regularization_ = false;
+  double first_knot_reg_ = 1e-4, max_knot_reg_ = 1e40, free_reg_ = 0.0;
+  std::vector<double> knot_reg_, last_reg_;
+  double last_free_reg_ = 0.0;
+  int knot_reg_count_ = 0;
+  Eigen::MatrixXd P0ff_copy_;
 };
 
 }  // namespace ocelot::riccati

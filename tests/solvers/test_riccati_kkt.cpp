@@ -299,6 +299,42 @@ TEST(RiccatiKkt, WrongInertiaFailsAtTheKnotAndARegularisationFixesIt) {
   EXPECT_TRUE(f.ok());
 }
 
+// Knot regularisation: the same indefinite knot is regularised alone, and the
+// step solves the system with delta_k on that knot's controls exactly.
+TEST(RiccatiKkt, KnotRegularisationRegularisesOnlyTheIndefiniteKnot) {
+  std::mt19937 rng(seed());
+  StageOnlyNlp nlp({5, 3, 2, 0, {}, {}, false}, rng);
+  const StageLayout layout(nlp);
+  Values v = randomValues(nlp, layout, rng, 0.5);
+  const int bad_knot = 3;
+  for (int l = layout.nx; l < layout.nz(); ++l) v.diag[layout.variable(bad_knot, l)] = -20.0;
+  std::vector<double> blocks(layout.numBlockValues());
+  layout.scatterJacobian(v.jac.data(), blocks.data());
+  layout.scatterHessian(v.hess.data(), blocks.data());
+  RiccatiKkt kkt(layout);
+  kkt.setKnotRegularization(true, 1e-4, 1e40);
+  ASSERT_TRUE(kkt.factorize(blocks.data(), v.diag.data(), v.gamma.data()).ok());
+  EXPECT_GT(kkt.knotRegularization(bad_knot), 0.0);
+  for (int k = bad_knot + 1; k <= layout.N; ++k) EXPECT_EQ(kkt.knotRegularization(k), 0.0) << k;
+  std::vector<double> sol(v.rhs.size());
+  kkt.solve(v.rhs.data(), sol.data());
+  // The dense system with each knot's regularisation on its controls.
+  std::vector<double> diag = v.diag;
+  for (int k = 0; k <= layout.N; ++k)
+    for (int l = layout.nx; l < layout.nz(); ++l)
+      diag[layout.variable(k, l)] += kkt.knotRegularization(k);
+  const Eigen::MatrixXd K = denseKkt(nlp.structure(), v.jac, v.hess, diag, v.gamma, layout);
+  const Eigen::VectorXd rhs = Eigen::Map<const Eigen::VectorXd>(v.rhs.data(), v.rhs.size());
+  const Eigen::VectorXd dense = K.fullPivLu().solve(rhs);
+  const Eigen::VectorXd ric = Eigen::Map<const Eigen::VectorXd>(sol.data(), sol.size());
+  EXPECT_LT((ric - dense).norm() / std::max(1.0, dense.norm()), 1e-9);
+  // multiply() includes the regularisation.
+  std::vector<double> back(v.rhs.size());
+  kkt.multiply(v.gamma.data(), sol.data(), back.data());
+  EXPECT_LT((Eigen::Map<const Eigen::VectorXd>(back.data(), back.size()) - rhs).norm(),
+            1e-9 * (1.0 + rhs.norm()));
+}
+
 TEST(RiccatiKkt, SingularImplicitBlockIsReportedWithItsInterval) {
   std::mt19937 rng(seed());
   StageOnlyNlp nlp({4, 3, 2, 0, {}, {}, false}, rng);

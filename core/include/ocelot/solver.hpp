@@ -61,8 +61,17 @@ struct SolveResult {
   // Time in factorisations and solves of the linear (KKT) systems; negative when
   // the solver does not report it.
   double linear_solver_time_s = -1.0;
-  // Floating-point operations of the factorisations; negative when unknown.
+  // Of linear_solver_time_s: the factorisations alone, their count and their
+  // floating-point operations; negative when the solver does not report them.
+  double factorization_time_s = -1.0;
+  int factorizations = -1;
   double linear_solver_flops = -1.0;
+  // Linearisations of the NLP (derivative evaluations) and iterations on the
+  // subproblems they define (for an interior-point method, both its iterations;
+  // for a real-time iteration, one or two linearisations and a budget of QP
+  // iterations); negative when not reported.
+  int linearizations = -1;
+  int qp_iterations = -1;
   // Rows the solver softened that are violated at the solution, largest first.
   std::vector<SoftenedRow> softened_rows;
   // The last iterate whose constraint violation was within the solver's
