@@ -287,7 +287,7 @@ Walk walkFromSummary(const std::string& path) {
     r.linalg = n["linear_solver_time_s"] ? n["linear_solver_time_s"].as<double>() : -1.0;
     r.ipopt = n["solver_iterations"].as<int>();
     r.status = n["status"].as<std::string>();
-    r.success = r.status == "success" || r.status == "acceptable";
+    r.success = ocelot::solveStatusNameSucceeded(r.status);
     r.fallback = n["used_fallback"] && n["used_fallback"].as<bool>();
     rows.push_back(r);
   }

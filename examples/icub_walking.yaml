@@ -85,61 +85,83 @@ integrator: {plugin: trapezoidal}
 transcription: {plugin: multiple_shooting}
 solver:
   plugin: ipopt
-  options: {tol: 1.0e-4, constr_viol_tol: 1.0e-4, dual_inf_tol: 1.0, compl_inf_tol: 1.0e-3,
-            # The first plan is taken at its first iterate within acceptable_tol
-            # 0.1 (scaled NLP error) and the constraint tolerance 1e-4; the warm
-            # plans at 1e-2 (below). 150 -> 126 iterations (objective
-            # 1,544.20 -> 1,544.82), 12-16% less time, still
-            # four alternating steps in 10 s (docs/walking.md). With 1 instead of
-            # 0.1 lynx stopped at the standing plan.
-            acceptable_tol: 0.1, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 1,
-            max_iter: 3000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
-            # MUMPS's automatic scaling, recomputed at every factorisation, doubled
-            # the time per iteration. SCOTCH orders the KKT matrix for a 3-4x
-            # faster factorisation than the automatic choice (AMF); the plugin's
-            # ordering_threads: 1 keeps it reproducible.
-            mumps_scaling: 0, mumps_pivot_order: 3,
-            # The first horizon needs Hessian perturbations up to 1e11 for a while;
-            # Ipopt shrinks them by perturb_dec_fact per iteration, and 0.1 instead
-            # of 1/3 shortens the tail of tiny steps (iCub: 399 -> 374 iterations;
-            # lynx: 492 -> 271). Warm starts keep 1/3 (below).
-            perturb_dec_fact: 0.1,
-            # The first horizon, 2026-12-17: MUMPS without its maximum-transversal
-            # permutation (KKT factors 30% smaller, every solve), the carried
-            # perturbation (carry_regularization, below), a scaled-up objective and
-            # the multiplier step that minimises the dual infeasibility. The first
-            # two alone took 986-1,056 iterations; the last two alone 167-188 at
-            # 0.14 s each, and iCub's walk from that plan failed.
-            # iCub, with carry_regularization_decrease 0.1: 374 -> 150 iterations,
-            # 54 -> 8.6-9.6 s (docs/walking.md). The warm starts reset the last two.
-            mumps_permuting_scaling: 0, obj_scaling_factor: 10,
-            alpha_for_y: min-dual-infeas}
-  # Receding-horizon iterations: the first acceptable iterate ends a solve
-  # (with two in a row, as lynx has, iCub failed 14 solves in 10 s instead of
-  # 7), and a solve is bounded; the driver then runs the fallback plan and
-  # resumes the search from the stopped iterate (mpc.resume_unconverged). A
-  # barrier floor keeps warm starts off their bounds (the adaptive barrier
-  # otherwise drops to the start's tiny complementarity and takes short
-  # steps), and the carried Hessian perturbation spares Ipopt's unperturbed
-  # trial factorisation. 10 s walk, median MPC iteration: 5.03 s without both,
-  # 2.45 s with a floor of 1e-5, 1.92 s with 1e-4, 1.39 s with 1e-3, and 1.20 s
-  # with the carried perturbation too (18 warm-start Ipopt iterations at 0.068
-  # s; with the floor at 1e-5 the carried perturbation had left the fourth
-  # step in the air at 10 s) (docs/walking.md).
-  # mumps_permuting_scaling 0 (above) makes a warm Ipopt iteration 0.045 s
-  # instead of 0.068 s. A bound of 100 Ipopt iterations (was 150) keeps every
-  # warm-started iteration under 5 s for 10 of 99 solves failed instead of 6-8
-  # (10 s walks, docs/walking.md).
-  warm_start_options: {acceptable_tol: 1.0e-2, acceptable_iter: 1, max_iter: 100,
-                       mu_min: 1.0e-3,
-                       perturb_dec_fact: 0.333333, obj_scaling_factor: 1, alpha_for_y: primal,
-                       # And a deadline: 100 warm iterations took up to 8.6 s on a
-                       # slow host (docs/walking.md); whatever the host, none is over 9 s.
-                       max_wall_time: 9.0}
-  carry_regularization: always
-  # 0.1 instead of 1/3 for the first horizon (362 -> 150 iterations); the warm
-  # starts use it too (the 10 s walk in docs/walking.md is measured with it).
-  carry_regularization_decrease: 0.1
+  # Each solver's settings in its own block: --set solver.plugin=riccati_ipm
+  # switches to the structure-exploiting solver (docs/riccati-ipm.md).
+  ipopt:
+    options: {tol: 1.0e-4, constr_viol_tol: 1.0e-4, dual_inf_tol: 1.0, compl_inf_tol: 1.0e-3,
+              # The first plan is taken at its first iterate within acceptable_tol
+              # 0.1 (scaled NLP error) and the constraint tolerance 1e-4; the warm
+              # plans at 1e-2 (below). 150 -> 126 iterations (objective
+              # 1,544.20 -> 1,544.82), 12-16% less time, still
+              # four alternating steps in 10 s (docs/walking.md). With 1 instead of
+              # 0.1 lynx stopped at the standing plan.
+              acceptable_tol: 0.1, acceptable_constr_viol_tol: 1.0e-4, acceptable_iter: 1,
+              max_iter: 3000, nlp_scaling_max_gradient: 100, mu_strategy: adaptive,
+              # MUMPS's automatic scaling, recomputed at every factorisation, doubled
+              # the time per iteration. SCOTCH orders the KKT matrix for a 3-4x
+              # faster factorisation than the automatic choice (AMF); the plugin's
+              # ordering_threads: 1 keeps it reproducible.
+              mumps_scaling: 0, mumps_pivot_order: 3,
+              # The first horizon needs Hessian perturbations up to 1e11 for a while;
+              # Ipopt shrinks them by perturb_dec_fact per iteration, and 0.1 instead
+              # of 1/3 shortens the tail of tiny steps (iCub: 399 -> 374 iterations;
+              # lynx: 492 -> 271). Warm starts keep 1/3 (below).
+              perturb_dec_fact: 0.1,
+              # The first horizon, 2026-12-17: MUMPS without its maximum-transversal
+              # permutation (KKT factors 30% smaller, every solve), the carried
+              # perturbation (carry_regularization, below), a scaled-up objective and
+              # the multiplier step that minimises the dual infeasibility. The first
+              # two alone took 986-1,056 iterations; the last two alone 167-188 at
+              # 0.14 s each, and iCub's walk from that plan failed.
+              # iCub, with carry_regularization_decrease 0.1: 374 -> 150 iterations,
+              # 54 -> 8.6-9.6 s (docs/walking.md). The warm starts reset the last two.
+              mumps_permuting_scaling: 0, obj_scaling_factor: 10,
+              alpha_for_y: min-dual-infeas}
+    # Receding-horizon iterations: the first acceptable iterate ends a solve
+    # (with two in a row, as lynx has, iCub failed 14 solves in 10 s instead of
+    # 7), and a solve is bounded; the driver then runs the fallback plan and
+    # resumes the search from the stopped iterate (mpc.resume_unconverged). A
+    # barrier floor keeps warm starts off their bounds (the adaptive barrier
+    # otherwise drops to the start's tiny complementarity and takes short
+    # steps), and the carried Hessian perturbation spares Ipopt's unperturbed
+    # trial factorisation. 10 s walk, median MPC iteration: 5.03 s without both,
+    # 2.45 s with a floor of 1e-5, 1.92 s with 1e-4, 1.39 s with 1e-3, and 1.20 s
+    # with the carried perturbation too (18 warm-start Ipopt iterations at 0.068
+    # s; with the floor at 1e-5 the carried perturbation had left the fourth
+    # step in the air at 10 s) (docs/walking.md).
+    # mumps_permuting_scaling 0 (above) makes a warm Ipopt iteration 0.045 s
+    # instead of 0.068 s. A bound of 100 Ipopt iterations (was 150) keeps every
+    # warm-started iteration under 5 s for 10 of 99 solves failed instead of 6-8
+    # (10 s walks, docs/walking.md).
+    warm_start_options: {acceptable_tol: 1.0e-2, acceptable_iter: 1, max_iter: 100,
+                         mu_min: 1.0e-3,
+                         perturb_dec_fact: 0.333333, obj_scaling_factor: 1, alpha_for_y: primal,
+                         # And a deadline: 100 warm iterations took up to 8.6 s on a
+                         # slow host (docs/walking.md); whatever the host, none is over 9 s.
+                         max_wall_time: 9.0}
+    carry_regularization: always
+    # 0.1 instead of 1/3 for the first horizon (362 -> 150 iterations); the warm
+    # starts use it too (the 10 s walk in docs/walking.md is measured with it).
+    carry_regularization_decrease: 0.1
+  riccati_ipm:
+    # The first horizon as Ipopt solves it: the adaptive barrier, a scaled-up
+    # objective, the multiplier step that minimises the dual infeasibility,
+    # and the first iterate within acceptable_tol 0.1 ends the solve. The hard
+    # path equalities (kinematics) nearly exact in the factorisation: with
+    # 1e-8 iCub's first horizon stalled at 1,400 (docs/riccati-ipm.md).
+    equality_regularization: 1.0e-10
+    mu_strategy: adaptive
+    obj_scaling_factor: 10
+    alpha_for_y: min_dual_infeasibility
+    perturbation_decrease: 0.1
+    tol: 1.0e-4
+    constr_viol_tol: 1.0e-4
+    dual_inf_tol: 1.0
+    compl_inf_tol: 1.0e-3
+    acceptable_tol: 0.1
+    acceptable_constr_viol_tol: 1.0e-4
+    acceptable_iter: 1
+    max_iterations: 1000
 
 # Receding horizon: each iteration applies the first 0.1 s and warm-starts the
 # next. The step state machine moves the centroid reference 10 cm each time the

@@ -490,14 +490,22 @@ int cmdRun(const std::vector<std::string>& args) {
                << rec.solve_time_s << " s  " << rec.solver_iterations << " it  "
                << solveStatusName(rec.status) << (rec.used_fallback ? " (fallback)" : "")
                << (rec.applied_unconverged ? " (applied)" : "");
+          if (rec.linearizations >= 0 && rec.qp_iterations >= 0)
+            line << " (" << rec.linearizations << " lin, " << rec.qp_iterations << " qp)";
           if (rec.solve_time_s > 0) {
             line << "  [eval " << std::setprecision(0) << 100 * rec.eval_time_s / rec.solve_time_s
                  << "%";
-            if (rec.linear_solver_time_s >= 0)
+            if (rec.factorization_time_s >= 0)
+              line << ", factorisation " << 100 * rec.factorization_time_s / rec.solve_time_s
+                   << "%";
+            else if (rec.linear_solver_time_s >= 0)
               line << ", linear algebra " << 100 * rec.linear_solver_time_s / rec.solve_time_s
                    << "%";
             line << "]";
           }
+          if (rec.softened_rows > 0)
+            line << "  softened " << rec.softened_rows << " (worst " << std::setprecision(1)
+                 << std::scientific << rec.softened_violation << std::fixed << ")";
           for (const auto& h : s.hooks) {
             const std::string p = h->progress();
             if (!p.empty()) line << "  " << p;

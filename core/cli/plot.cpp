@@ -30,6 +30,7 @@
 #include "ocelot/output.hpp"
 #include "ocelot/params.hpp"
 #include "ocelot/run_files.hpp"
+#include "ocelot/solver.hpp"
 
 namespace fs = std::filesystem;
 
@@ -118,7 +119,7 @@ Summary readSummary(const fs::path& path, std::vector<std::string>& warnings) {
   } else {
     for (const SummaryIteration& it : file.mpc_iterations)
       s.mpc.push_back({it.t, it.solve_time_s, static_cast<double>(it.solver_iterations),
-                       it.status == "success" || it.status == "acceptable"});
+                       solveStatusNameSucceeded(it.status)});
   }
   // The walking_steps hook's key (docs/output-formats.md), when a hook wrote it.
   if (const JsonValue* steps = file.document.find("steps");

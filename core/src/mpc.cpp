@@ -149,6 +149,14 @@ MpcResult runMpc(TranscribedNlp& nlp, NlpSolver& solver, const MpcSettings& sett
     rec.solver_iterations = sol.iterations;
     rec.eval_time_s = sol.eval_time_s;
     rec.linear_solver_time_s = sol.linear_solver_time_s;
+    rec.linearizations = sol.linearizations;
+    rec.qp_iterations = sol.qp_iterations;
+    rec.factorization_time_s = sol.factorization_time_s;
+    rec.softened_rows = static_cast<int>(sol.softened_rows.size());
+    if (!sol.softened_rows.empty()) {
+      rec.softened_violation = sol.softened_rows.front().violation;
+      rec.softened_worst = nlp.constraintName(sol.softened_rows.front().row);
+    }
     rec.status = sol.status;
     rec.message = sol.message;
     rec.objective = sol.objective;

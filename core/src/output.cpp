@@ -237,6 +237,12 @@ std::string summaryJson(const SummaryData& s) {
          << ", \"eval_time_s\": " << jsonNumber(r.eval_time_s)
          << ", \"linear_solver_time_s\": " << jsonNumber(r.linear_solver_time_s)
          << ", \"solver_iterations\": " << r.solver_iterations
+         << ", \"linearizations\": " << r.linearizations
+         << ", \"qp_iterations\": " << r.qp_iterations
+         << ", \"factorization_time_s\": " << jsonNumber(r.factorization_time_s)
+         << ", \"softened_rows\": " << r.softened_rows
+         << ", \"softened_violation\": " << jsonNumber(r.softened_violation)
+         << ", \"softened_worst\": " << jsonEscape(r.softened_worst)
          << ", \"status\": " << jsonEscape(solveStatusName(r.status))
          << ", \"objective\": " << jsonNumber(r.objective)
          << ", \"used_fallback\": " << (r.used_fallback ? "true" : "false")

@@ -438,6 +438,12 @@ RunSummary parseSummaryJson(const std::string& text, const std::string& source) 
       f.number("eval_time_s", it.eval_time_s);
       f.number("linear_solver_time_s", it.linear_solver_time_s);
       f.count("solver_iterations", it.solver_iterations);
+      f.count("linearizations", it.linearizations);
+      f.count("qp_iterations", it.qp_iterations);
+      f.number("factorization_time_s", it.factorization_time_s);
+      f.count("softened_rows", it.softened_rows);
+      f.number("softened_violation", it.softened_violation);
+      f.text("softened_worst", it.softened_worst);
       f.text("status", it.status);
       f.number("objective", it.objective);
       f.flag("used_fallback", it.used_fallback);

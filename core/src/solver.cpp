@@ -6,12 +6,20 @@
 
 namespace ocelot {
 
+bool solveStatusNameSucceeded(const std::string& name) {
+  return name == solveStatusName(SolveStatus::Success) ||
+         name == solveStatusName(SolveStatus::Acceptable) ||
+         name == solveStatusName(SolveStatus::RealTimeIteration);
+}
+
 const char* solveStatusName(SolveStatus status) {
   switch (status) {
     case SolveStatus::Success:
       return "success";
     case SolveStatus::Acceptable:
       return "acceptable";
+    case SolveStatus::RealTimeIteration:
+      return "real_time_iteration";
     case SolveStatus::Infeasible:
       return "infeasible";
     case SolveStatus::MaxIterations:

@@ -82,6 +82,11 @@ class InteriorPoint::Run {
     filter_.reserve(1024);
     progress_.reserve(4096);
     feasible_.assign(n_, 0.0);
+    w0_.assign(n_, 0.0);
+    g0_.assign(n_, 0.0);
+    dw_work_.assign(n_, 0.0);
+    hd_work_.assign(n_, 0.0);
+    c0_.assign(m_, 0.0);
   }
 
   bool matches(const SparseNlp& nlp) const {
@@ -192,6 +197,10 @@ class InteriorPoint::Run {
   void rowResiduals(const double* c, const double* s, const double* tl, const double* tu,
                     double* out) const;
   double theta(const double* c, const double* s, const double* tl, const double* tu);
+  double theta_(std::vector<double>& c, std::vector<double>& s, std::vector<double>& tl,
+                std::vector<double>& tu) {
+    return theta(c.data(), s.data(), tl.data(), tu.data());
+  }
   double barrierObjective(double f, const double* w, const double* s, const double* tl,
                           const double* tu) const;
   double barrierDirectional() const;
@@ -206,6 +215,10 @@ class InteriorPoint::Run {
   bool factorizeWithCorrection(IpmStatistics& stats, double at_least = 0.0);
   [[noreturn]] bool singularDefect(int interval);
   double solveRefined(IpmStatistics& stats);
+  // The feasibility restoration phase from a point with violation theta and
+  // barrier objective phi; true when it reached a point the filter accepts.
+  bool restore(IpmStatistics& stats, double tau, double theta, double phi);
+  void leastSquareMultipliers(IpmStatistics& stats);
   void recoverSteps();
   void recoverRowSteps();    // slack and elastic steps from sol_ and the last rhs
   void recoverBoundDuals();  // bound multipliers' steps from sol_ and mu_
@@ -235,7 +248,13 @@ class InteriorPoint::Run {
   void trialPoint(double alpha, const double* dw, const double* ds, const double* dtl,
                   const double* dtu);
   void accept(double alpha, double alpha_dual);
-  void fillResult(SolveResult& r);
+  // The result at the current point; `every_path_row` reports violated hard
+  // path rows among the softened ones too (a real-time iteration's plan).
+  void fillResult(SolveResult& r, bool every_path_row = false);
+  SolveResult solveRealTime(const PrimalDual* start, const std::atomic<bool>& stop,
+                            IpmStatistics& stats);
+  // The quadratic model of the last linearisation at w_: c_, grad_ and f_.
+  void modelAt(const std::vector<double>& w, double& f, double* c, double* grad);
   // The Newton step, kept while second-order corrections overwrite it.
   void saveStep() {
     saved_sol_ = sol_;
@@ -301,9 +320,14 @@ class InteriorPoint::Run {
   }
   std::vector<double> feasible_;
   bool has_feasible_ = false;
+  // The linearisation point of a real-time iteration and its values there.
+  std::vector<double> w0_, c0_, g0_, dw_work_, hd_work_;
+  double f0_ = 0.0;
+  bool scaling_valid_ = false;
+  double gradient_obj_scale_ = 1.0;
   double obj_scale_ = 1.0, f_ = 0.0, ft_ = 0.0, mu_ = 0.1, delta_w_last_ = 0.0, delta_w_ = 0.0;
   double eval_s_ = 0.0, linear_s_ = 0.0, factor_s_ = 0.0, rho_ = 1e4;
-  int inertia_fixes_ = 0, inaccurate_solves_ = 0;
+  int inertia_fixes_ = 0, inaccurate_solves_ = 0, restorations_ = 0;
   bool jacobian_changed_ = true;
 };
 
@@ -356,6 +380,12 @@ void InteriorPoint::Run::classify() {
 // Ipopt's gradient-based scaling: the objective and each row scaled down so
 // that no gradient entry exceeds nlp_scaling_max_gradient at the start.
 void InteriorPoint::Run::computeScaling() {
+  // A real-time iteration keeps the scaling of the solve before it: two more
+  // derivative evaluations per receding-horizon iteration otherwise.
+  if (o_.real_time_iterations && scaling_valid_) {
+    obj_scale_ = gradient_obj_scale_ * o_.obj_scaling_factor;
+    return;
+  }
   obj_scale_ = o_.obj_scaling_factor;
   std::fill(row_scale_.begin(), row_scale_.end(), 1.0);
   const double gmax = o_.nlp_scaling_max_gradient;
@@ -366,6 +396,8 @@ void InteriorPoint::Run::computeScaling() {
   double g = 0.0;
   for (int i = 0; i < n_; ++i) g = std::max(g, std::abs(grad_[i]));
   if (g > gmax) obj_scale_ = gmax / g;
+  gradient_obj_scale_ = obj_scale_;
+  scaling_valid_ = true;
   obj_scale_ *= o_.obj_scaling_factor;
   std::vector<double>& rmax = resid_;  // work
   std::fill(rmax.begin(), rmax.end(), 0.0);
@@ -1057,11 +1089,13 @@ void InteriorPoint::Run::printIteration(int iter, double f, const Errors& e, dou
 
 // ---- the result ------------------------------------------------------------------------
 
-void InteriorPoint::Run::fillResult(SolveResult& r) {
-  // Back inside the NLP's own bounds (they were relaxed by bound_relax_factor).
+void InteriorPoint::Run::fillResult(SolveResult& r, bool every_path_row) {
+  // Back inside the NLP's own bounds (they were relaxed by bound_relax_factor);
+  // not a real-time plan, whose states the forward simulation set.
   r.solution.x = w_;
-  for (int i = 0; i < n_; ++i)
-    r.solution.x[i] = std::min(std::max(r.solution.x[i], xl0_[i]), xu0_[i]);
+  if (!every_path_row)
+    for (int i = 0; i < n_; ++i)
+      r.solution.x[i] = std::min(std::max(r.solution.x[i], xl0_[i]), xu0_[i]);
   r.solution.lambda.assign(m_, 0.0);
   for (int j = 0; j < m_; ++j) r.solution.lambda[j] = lam_[j] * row_scale_[j] / obj_scale_;
   r.solution.z_lower.assign(n_, 0.0);
@@ -1075,10 +1109,13 @@ void InteriorPoint::Run::fillResult(SolveResult& r) {
   r.softened_rows.clear();
   for (int j = 0; j < m_; ++j) {
     const Row t = row_[j];
-    if (t != Row::Elastic && t != Row::ElasticIneq) continue;
+    const bool softened = t == Row::Elastic || t == Row::ElasticIneq;
+    if (!softened && !(every_path_row && layout_.rowKind(j) == RowKind::Path && t != Row::Inactive))
+      continue;
     const double cj = c_[j] / row_scale_[j];
-    double lo = t == Row::Elastic ? target_[j] / row_scale_[j] : gl_[j];
-    double hi = t == Row::Elastic ? target_[j] / row_scale_[j] : gu_[j];
+    const bool equality = t == Row::Elastic || t == Row::Hard;
+    const double lo = equality ? target_[j] / row_scale_[j] : gl_[j];
+    const double hi = equality ? target_[j] / row_scale_[j] : gu_[j];
     const double v = std::max({lo - cj, cj - hi, 0.0});
     if (v > o_.constr_viol_tol) r.softened_rows.push_back({j, v});
   }
@@ -1088,17 +1125,22 @@ void InteriorPoint::Run::fillResult(SolveResult& r) {
 
 SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions& options,
                                       const std::atomic<bool>& stop, IpmStatistics& stats) {
-  const auto t_start = Clock::now();
   o_ = options;
+  if (o_.real_time_iterations && start && start->hasMultipliers())
+    return solveRealTime(start, stop, stats);
+  const auto t_start = Clock::now();
   SolveResult result;
   eval_s_ = linear_s_ = factor_s_ = 0.0;
-  inertia_fixes_ = inaccurate_solves_ = 0;
+  inertia_fixes_ = inaccurate_solves_ = restorations_ = 0;
   has_feasible_ = false;
   int iter = 0;
   try {
     classify();
     initialise(start);
-    if (!evalDerivatives()) throwEval(nlpError("a derivative at the start"));
+    if (!evalFirstDerivatives()) throwEval(nlpError("a derivative at the start"));
+    if (!(start && start->hasMultipliers()) && o_.least_square_init_multipliers)
+      leastSquareMultipliers(stats);
+    if (!evalHessian()) throwEval(nlpError("the Hessian at the start"));
     double theta0 = theta(c_.data(), s_.data(), tl_.data(), tu_.data());
     const double theta_max = 1e4 * std::max(1.0, theta0);
     const double theta_min = 1e-4 * std::max(1.0, theta0);
@@ -1309,13 +1351,20 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
         if (alpha < alpha_min) break;
       }
       if (!accepted) {
-        // No acceptable step: take the shortest tried step on the violation alone
-        // if it decreases, else stop (a restoration phase would start here).
-        result.status = SolveStatus::RestorationFailed;
-        result.message =
-            "riccati_ipm: the line search found no acceptable step (the problem may be locally "
-            "infeasible in its hard constraints)";
-        break;
+        // No acceptable step: the feasibility restoration phase, until a point
+        // the filter accepts, else the solve stops.
+        ++restorations_;
+        if (!restore(stats, tau, th, phi)) {
+          result.status = SolveStatus::RestorationFailed;
+          result.message =
+              "riccati_ipm: the line search found no acceptable step and the restoration phase "
+              "could not reduce the constraint violation (the problem may be locally infeasible "
+              "in its hard constraints)";
+          break;
+        }
+        kind = 'r';
+        alpha_pr = alpha_du = 0.0;
+        continue;
       }
       alpha_pr = alpha;
       alpha_du = ad;
@@ -1377,10 +1426,254 @@ SolveResult InteriorPoint::Run::solve(const PrimalDual* start, const IpmOptions&
     std::printf(
         "riccati_ipm: %d iterations, %.3f s: evaluation %.3f s, linear algebra %.3f s "
         "(%d factorisations, %.1f Mflop each, %d refinement steps, %d inertia corrections, %d "
-        "inaccurate solves)\n",
+        "inaccurate solves, %d restorations)\n",
         iter, result.solve_time_s, eval_s_, linear_s_, stats.factorizations,
         stats.factorizations ? 1e-6 * stats.factor_flops / stats.factorizations : 0.0,
-        stats.refinement_steps, inertia_fixes_ + kkt_.knotRegularizations(), inaccurate_solves_);
+        stats.refinement_steps, inertia_fixes_ + kkt_.knotRegularizations(), inaccurate_solves_,
+        restorations_);
+  return result;
+}
+
+// ---- least-squares multipliers -------------------------------------------------------------
+
+// Ipopt's start for a cold solve: the multipliers that minimise the dual
+// infeasibility, from [I J'; J -Gamma][d; l] = [-(grad f - z_l + z_u); 0] with
+// identities for the slacks and elastic variables; kept when their largest is
+// at most constr_mult_init_max, else zero.
+void InteriorPoint::Run::leastSquareMultipliers(IpmStatistics& stats) {
+  std::fill(lam_.begin(), lam_.end(), 0.0);
+  layout_.zeroHessian(blocks_.data());
+  for (int i = 0; i < n_; ++i) diag_[i] = 1.0;
+  for (int j = 0; j < m_; ++j) {
+    const Row r = row_[j];
+    if (r == Row::Inactive) {
+      gamma_[j] = gamma0_[j] = kInf;
+      continue;
+    }
+    if (layout_.rowKind(j) != RowKind::Path) {
+      gamma_[j] = gamma0_[j] = 0.0;
+      continue;
+    }
+    double g = 0.0;
+    if (r == Row::Hard) g = o_.equality_regularization;
+    if (r == Row::Inequality || r == Row::ElasticIneq) g += 1.0;
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_l_[j])) g += 1.0;
+    if (r == Row::Elastic || (r == Row::ElasticIneq && row_has_u_[j])) g += 1.0;
+    gamma_[j] = g;
+    gamma0_[j] = r == Row::Hard ? 0.0 : g;
+  }
+  const auto t0 = Clock::now();
+  FactorStatus f = kkt_.linearize(blocks_.data());
+  if (f.ok()) f = kkt_.factorize(diag_.data(), gamma_.data());
+  linear_s_ += seconds(t0);
+  factor_s_ += seconds(t0);
+  ++stats.factorizations;
+  jacobian_changed_ = false;
+  if (!f.ok()) return;
+  for (int i = 0; i < n_; ++i) rhs_[i] = -(grad_[i] - zl_[i] + zu_[i]);
+  for (int j = 0; j < m_; ++j) {
+    // The slacks' stationarity (-l - z_sl + z_su = 0) puts -(z_su - z_sl) on their rows.
+    const Row r = row_[j];
+    rhs_[n_ + j] = (r == Row::Inequality || r == Row::ElasticIneq) ? -(zsu_[j] - zsl_[j]) : 0.0;
+  }
+  solveRefined(stats);
+  double largest = 0.0;
+  for (int j = 0; j < m_; ++j) largest = std::max(largest, std::abs(sol_[n_ + j]));
+  if (largest <= o_.constr_mult_init_max)
+    for (int j = 0; j < m_; ++j) lam_[j] = row_[j] == Row::Inactive ? 0.0 : sol_[n_ + j];
+}
+
+// ---- feasibility restoration -------------------------------------------------------------
+
+// Steps of min zeta/2 |w - w_R|^2 + barrier s.t. the linearised rows (the
+// objective and its curvature dropped, the multipliers held), each with a
+// backtracking search on the violation alone, until the violation is down to
+// 90% of where it started and the filter accepts the point.
+bool InteriorPoint::Run::restore(IpmStatistics& stats, double tau, double theta_r, double phi_r) {
+  (void)phi_r;
+  std::copy(w_.begin(), w_.end(), w0_.begin());  // w_R
+  std::copy(lam_.begin(), lam_.end(), c0_.begin());
+  std::copy(grad_.begin(), grad_.end(), g0_.begin());
+  const auto inFilter = [&](double t, double p) {
+    for (const auto& [ft, fp] : filter_)
+      if (t >= ft && p >= fp) return true;
+    return false;
+  };
+  double theta = theta_r;
+  bool done = false;
+  for (int it = 0; it < o_.max_restoration_iterations && !done; ++it) {
+    const double zeta = std::sqrt(std::max(mu_, 1e-16));
+    // The restoration problem's gradient and Hessian: zeta (w - w_R), zeta I.
+    for (int i = 0; i < n_; ++i) grad_[i] = zeta * (w_[i] - w0_[i]);
+    std::fill(lam_.begin(), lam_.end(), 0.0);
+    layout_.zeroHessian(blocks_.data());
+    buildDiagonals(zeta);
+    const auto t0 = Clock::now();
+    FactorStatus f = kkt_.factorize(diag_.data(), gamma_.data());
+    linear_s_ += seconds(t0);
+    factor_s_ += seconds(t0);
+    ++stats.factorizations;
+    if (!f.ok()) break;
+    rowResiduals(c_.data(), s_.data(), tl_.data(), tu_.data(), resid_.data());
+    buildRhs(resid_.data());
+    solveRefined(stats);
+    recoverSteps();
+    double ap = 1.0, ad = 1.0;
+    fractionToBoundary(tau, ap, ad);
+    bool moved = false;
+    for (double a = ap; a > 1e-10; a *= 0.5) {
+      trialPoint(a, sol_.data(), ds_.data(), dtl_.data(), dtu_.data());
+      if (!evalC(wt_.data(), ct_.data()) || !evalF(wt_.data(), ft_)) continue;
+      const double th_t = theta_(ct_, st_, tlt_, tut_);
+      if (std::isfinite(th_t) && th_t <= (1.0 - 1e-4 * a) * theta) {
+        accept(a, ad);  // bound multipliers follow; lam_ (zero here) is restored below
+        theta = th_t;
+        moved = true;
+        break;
+      }
+    }
+    std::copy(c0_.begin(), c0_.end(), lam_.begin());
+    if (!moved) break;
+    const double phi = barrierObjective(f_, w_.data(), s_.data(), tl_.data(), tu_.data());
+    done = theta <= 0.9 * theta_r && !inFilter(theta, phi);
+  }
+  std::copy(c0_.begin(), c0_.end(), lam_.begin());
+  if (!evalDerivatives()) throwEval(nlpError("a derivative after the restoration phase"));
+  if (done) filter_.clear();
+  return done;
+}
+
+// ---- real-time iterations ---------------------------------------------------------------
+
+void InteriorPoint::Run::modelAt(const std::vector<double>& w, double& f, double* c, double* grad) {
+  for (int i = 0; i < n_; ++i) dw_work_[i] = w[i] - w0_[i];
+  std::fill(hd_work_.begin(), hd_work_.end(), 0.0);
+  for (size_t e = 0; e < hess_.size(); ++e) {
+    const int r = hess_rows_[e], col = hess_cols_[e];
+    hd_work_[r] += hess_[e] * dw_work_[col];
+    if (r != col) hd_work_[col] += hess_[e] * dw_work_[r];
+  }
+  f = f0_;
+  for (int i = 0; i < n_; ++i) {
+    f += (g0_[i] + 0.5 * hd_work_[i]) * dw_work_[i];
+    if (grad) grad[i] = g0_[i] + hd_work_[i];
+  }
+  std::copy(c0_.begin(), c0_.end(), c);
+  for (size_t e = 0; e < jac_.size(); ++e) c[jac_rows_[e]] += jac_[e] * dw_work_[jac_cols_[e]];
+}
+
+// The RTI scheme (Diehl, Bock and Schloeder 2005; acados, OCS2): linearise at
+// the shifted plan, take at most rti_qp_iterations interior-point iterations
+// on the quadratic model (no line search: the model is convex once the
+// inertia is corrected), optionally linearise again, then restore the
+// dynamics and the initial state by chord steps of a forward simulation with
+// the controls held. Counted in iterations, never in time.
+SolveResult InteriorPoint::Run::solveRealTime(const PrimalDual* start,
+                                              const std::atomic<bool>& stop, IpmStatistics& stats) {
+  const auto t_start = Clock::now();
+  SolveResult result;
+  eval_s_ = linear_s_ = factor_s_ = 0.0;
+  inertia_fixes_ = inaccurate_solves_ = restorations_ = 0;
+  has_feasible_ = false;
+  int qp_iterations = 0, linearizations = 0;
+  try {
+    classify();
+    initialise(start);
+    for (int lin = 0; lin < o_.rti_linearizations; ++lin) {
+      // Linearise at w_.
+      if (lin > 0 && !evalC(w_.data(), c_.data())) throwEval(nlpError("the constraints"));
+      if (lin > 0 && !evalF(w_.data(), f_)) throwEval(nlpError("the objective"));
+      if (!evalDerivatives()) throwEval(nlpError("a derivative"));
+      ++linearizations;
+      w0_ = w_;
+      c0_ = c_;
+      g0_ = grad_;
+      f0_ = f_;
+      for (int it = 0; it < o_.rti_qp_iterations; ++it) {
+        if (stop.load(std::memory_order_relaxed)) break;
+        // The model's error: stop early when the quadratic model is solved.
+        const Errors e = errors(0.0);
+        if (e.scaled <= o_.tol && e.primal_unscaled <= o_.constr_viol_tol) break;
+        if (!factorizeWithCorrection(stats))
+          throw Failure{SolveStatus::Failed,
+                        "riccati_ipm: no regularisation made the real-time iteration's model "
+                        "convex"};
+        // Probing: the affine step decides sigma; then the step for sigma mu.
+        rowResiduals(c_.data(), s_.data(), tl_.data(), tu_.data(), resid_.data());
+        const double mu_avg = complementarity0();
+        mu_ = 0.0;
+        buildRhs(resid_.data());
+        solveRefined(stats);
+        recoverSteps();
+        double ap_aff = 1.0, ad_aff = 1.0;
+        fractionToBoundary(1.0, ap_aff, ad_aff);
+        const double mu_aff = complementarity(ap_aff, ad_aff);
+        const double sigma = mu_avg > 0.0 ? std::min(1.0, std::pow(mu_aff / mu_avg, 3.0)) : 0.0;
+        mu_ = std::max(o_.mu_min, sigma * mu_avg);
+        buildRhs(resid_.data());
+        solveRefined(stats);
+        recoverSteps();
+        double ap = 1.0, ad = 1.0;
+        fractionToBoundary(std::max(o_.tau_min, 1.0 - mu_), ap, ad);
+        trialPoint(ap, sol_.data(), ds_.data(), dtl_.data(), dtu_.data());
+        modelAt(wt_, ft_, ct_.data(), nullptr);
+        accept(ap, ad);
+        for (int j = 0; j < m_; ++j) lam_[j] += ap * sol_[n_ + j];
+        modelAt(w_, f_, c_.data(), grad_.data());
+        ++qp_iterations;
+      }
+    }
+    // Restore the dynamics and the initial state: chord steps with the last
+    // linearisation's E_k, controls held.
+    if (!evalC(w_.data(), c_.data())) throwEval(nlpError("the constraints"));
+    for (int sweep = 0; sweep < o_.rti_projection_sweeps; ++sweep) {
+      double worst = 0.0;
+      for (int j = 0; j < m_; ++j) {
+        const RowKind kind = layout_.rowKind(j);
+        if (kind == RowKind::Path) continue;
+        resid_[j] = -(c_[j] - target_[j]);
+        worst = std::max(worst, std::abs(resid_[j]) / row_scale_[j]);
+      }
+      if (worst <= o_.rti_dynamics_tol) break;
+      kkt_.stateCorrection(resid_.data(), dw_work_.data());
+      for (int i = 0; i < n_; ++i) w_[i] += dw_work_[i];
+      if (!evalC(w_.data(), c_.data())) throwEval(nlpError("the constraints"));
+    }
+    if (!evalF(w_.data(), f_)) throwEval(nlpError("the objective"));
+    result.status = SolveStatus::RealTimeIteration;
+    double dyn = 0.0;
+    for (int j = 0; j < m_; ++j)
+      if (layout_.rowKind(j) != RowKind::Path)
+        dyn = std::max(dyn, std::abs(c_[j] - target_[j]) / row_scale_[j]);
+    if (dyn > std::max(o_.rti_dynamics_tol, o_.constr_viol_tol)) {
+      result.status = SolveStatus::Failed;
+      result.message =
+          "riccati_ipm: the real-time iteration's plan misses the dynamics or "
+          "the initial state by " +
+          std::to_string(dyn) + " after the forward simulation";
+    }
+    if (stop.load(std::memory_order_relaxed)) {
+      result.status = SolveStatus::Interrupted;
+      result.message = "riccati_ipm: interrupted";
+    }
+  } catch (const Failure& f) {
+    result.status = f.status;
+    result.message = f.message;
+  }
+  result.iterations = qp_iterations;
+  fillResult(result, true);
+  if (result.status == SolveStatus::RealTimeIteration && !result.softened_rows.empty())
+    result.message = std::to_string(result.softened_rows.size()) +
+                     " path row(s) violated; the largest, " +
+                     nlp_.constraintName(result.softened_rows.front().row) + ", by " +
+                     std::to_string(result.softened_rows.front().violation);
+  result.eval_time_s = eval_s_;
+  result.linear_solver_time_s = linear_s_;
+  result.factorization_time_s = factor_s_;
+  result.factorizations = stats.factorizations;
+  result.linearizations = linearizations;
+  result.qp_iterations = qp_iterations;
+  result.solve_time_s = seconds(t_start);
   return result;
 }
 

@@ -49,6 +49,10 @@ struct IpmOptions {
   double bound_frac = 1e-2;
   double bound_relax_factor = 1e-8;
   double bound_mult_init = 1.0;  // bound multipliers of a cold start; a warm start's floor
+  // A cold start's constraint multipliers: least squares (Ipopt's), kept when
+  // their largest is at most constr_mult_init_max; else zero.
+  bool least_square_init_multipliers = true;
+  double constr_mult_init_max = 1000.0;
   // Elastic rows.
   bool elastic_inequalities = true;
   bool elastic_equalities = false;
@@ -71,6 +75,7 @@ struct IpmOptions {
   double max_hessian_perturbation = 1e40;
   // Line search.
   int max_soc = 4;
+  int max_restoration_iterations = 50;
   // Scaling: objective and rows scaled down so no gradient exceeds this at the
   // start, then the objective times obj_scaling_factor.
   double nlp_scaling_max_gradient = 100.0;
@@ -78,6 +83,16 @@ struct IpmOptions {
   // The step of the constraint multipliers: the primal step, the full step, or
   // the one that minimises the dual infeasibility.
   enum class AlphaForY { Primal, Full, MinDualInfeasibility } alpha_for_y = AlphaForY::Primal;
+  // Real-time iterations, for solves started from multipliers (receding
+  // horizon): rti_linearizations linearisations, each followed by at most
+  // rti_qp_iterations interior-point iterations on its quadratic model, then
+  // chord steps of a forward simulation until the dynamics and the initial
+  // state hold to rti_dynamics_tol (at most rti_projection_sweeps).
+  bool real_time_iterations = false;
+  int rti_linearizations = 1;
+  int rti_qp_iterations = 10;
+  int rti_projection_sweeps = 5;
+  double rti_dynamics_tol = 1e-8;
   // Parallelism and output.
   int threads = 1;
   int print_level = 0;  // 0 silent, 1 a line per iteration

@@ -180,6 +180,14 @@ const std::vector<OptionSpec>& optionSpecs() {
       {number("bound_mult_init", "1",
               "Bound multipliers of a cold start; the floor of a warm start's", 0, 1e10, true),
        setDouble<&O::bound_mult_init>},
+      {boolean("least_square_init_multipliers", "true",
+               "A cold start's constraint multipliers minimise the dual infeasibility (least "
+               "squares, as Ipopt), kept when their largest is at most constr_mult_init_max; "
+               "false: zero"),
+       setBool<&O::least_square_init_multipliers>},
+      {number("constr_mult_init_max", "1000",
+              "The largest least-squares multiplier a cold start keeps", 0, 1e30),
+       setDouble<&O::constr_mult_init_max>},
       {boolean("elastic_inequalities", "true",
                "Soften the path inequality rows with elastic variables at a cost "
                "elastic_penalty per unit of violation (L1), so that every subproblem is "
@@ -239,6 +247,12 @@ const std::vector<OptionSpec>& optionSpecs() {
        setDouble<&O::max_hessian_perturbation>},
       {integer("max_soc", "4", "Second-order corrections per line search", 0, 100),
        setInt<&O::max_soc>},
+      {integer("max_restoration_iterations", "50",
+               "Feasibility restoration, when the line search finds no acceptable step: the "
+               "most steps on the constraint violation alone (the objective dropped, a "
+               "proximity term to where it started) before the solve fails",
+               0, 10000),
+       setInt<&O::max_restoration_iterations>},
       {number("nlp_scaling_max_gradient", "100",
               "Objective and rows are scaled so that no gradient entry at the start exceeds "
               "this (Ipopt's gradient-based scaling); 0 turns scaling off",
@@ -254,6 +268,30 @@ const std::vector<OptionSpec>& optionSpecs() {
               "new point)",
               {"primal", "full", "min_dual_infeasibility"}),
        setAlphaForY},
+      {boolean("real_time_iterations", "false",
+               "For solves started from multipliers (receding-horizon iterations): a real-time "
+               "iteration instead of a solve to convergence (rti_linearizations linearisations, "
+               "each with at most rti_qp_iterations interior-point iterations on its quadratic "
+               "model, then the dynamics restored by a forward simulation); set it in "
+               "warm_start. See docs/riccati-ipm.md"),
+       setBool<&O::real_time_iterations>},
+      {integer("rti_linearizations", "1", "Real-time iterations: linearisations per solve", 1, 10),
+       setInt<&O::rti_linearizations>},
+      {integer("rti_qp_iterations", "10",
+               "Real-time iterations: the most interior-point iterations on each linearisation "
+               "(fewer when the model is solved to tol)",
+               1, 1000),
+       setInt<&O::rti_qp_iterations>},
+      {integer("rti_projection_sweeps", "5",
+               "Real-time iterations: the most forward-simulation sweeps that restore the "
+               "dynamics and the initial state",
+               1, 100),
+       setInt<&O::rti_projection_sweeps>},
+      {number("rti_dynamics_tol", "1e-8",
+              "Real-time iterations: the largest defect or initial-state violation the plan may "
+              "keep (in the rows' units); a plan that misses it ends the solve as failed",
+              0, 1, true),
+       setDouble<&O::rti_dynamics_tol>},
       {integer("print_level", "0",
                "0: silent; 1: a line per iteration; 2: also the refinement residuals", 0, 2),
        setInt<&O::print_level>},

@@ -588,6 +588,24 @@ void RiccatiKkt::solve(const double* rhs, double* sol) {
   }
 }
 
+void RiccatiKkt::stateCorrection(const double* row_rhs, double* dw) {
+  const int N = L_.N, nx = L_.nx;
+  std::fill(dw, dw + n_, 0.0);
+  auto dx = zbuf_.head(nx);
+  dx.setZero();
+  for (int i : fixed0_) dx(i) = row_rhs[L_.initialRowOfState(i)];
+  for (int i = 0; i < nx; ++i) dw[L_.variable(0, i)] = dx(i);
+  for (int k = 0; k < N; ++k) {
+    const auto Jd = L_.defectJacobian(blocks_, k);
+    auto next = zbuf2_.head(nx);
+    for (int i = 0; i < nx; ++i) next(i) = row_rhs[L_.defectRow(k, i)];
+    next.noalias() -= Jd.leftCols(nx) * dx;
+    solveE(k, next);
+    dx = next;
+    for (int i = 0; i < nx; ++i) dw[L_.variable(k + 1, i)] = dx(i);
+  }
+}
+
 void RiccatiKkt::multiply(const double* gamma, const double* x, double* out) {
   const int N = L_.N, nx = L_.nx, np = L_.np, nz = L_.nz();
   std::fill(out, out + n_ + m_, 0.0);

@@ -68,6 +68,13 @@ class RiccatiKkt {
   // sol = K^-1 rhs for the factorised K (n + m each). Does not allocate.
   void solve(const double* rhs, double* sol);
 
+  // The states' correction with the controls and parameters held, from the
+  // last linearize's defect Jacobians: dx_0 = r_0 on the fixed initial states
+  // (0 on the free ones), E_k dx_{k+1} = r_k - F_k dx_k; `row_rhs` (m) holds
+  // r on the initial-state and defect rows; `dw` (n) gets dx (0 elsewhere).
+  // One chord step of a forward simulation. Does not allocate.
+  void stateCorrection(const double* row_rhs, double* dw);
+
   // out = K x with Gamma replaced by `gamma` (e.g. the unregularised system for
   // iterative refinement); blocks and diag of the last factorize. No allocation.
   void multiply(const double* gamma, const double* x, double* out);

@@ -250,6 +250,10 @@ void StageLayout::scatterJacobian(const double* jac_values, double* blocks) cons
     if (jac_target_[e] >= 0) blocks[jac_target_[e]] += jac_values[e];
 }
 
+void StageLayout::zeroHessian(double* blocks) const {
+  std::fill(blocks + hess_begin_, blocks + hess_end_, 0.0);
+}
+
 void StageLayout::scatterHessian(const double* hess_values, double* blocks) const {
   std::fill(blocks + hess_begin_, blocks + hess_end_, 0.0);
   for (size_t e = 0; e < hess_target_.size(); ++e) {

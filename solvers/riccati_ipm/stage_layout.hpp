@@ -83,6 +83,7 @@ class StageLayout {
   // Zero the Jacobian (resp. Hessian) blocks, then add the NLP's values.
   void scatterJacobian(const double* jac_values, double* blocks) const;
   void scatterHessian(const double* hess_values, double* blocks) const;
+  void zeroHessian(double* blocks) const;
 
  private:
   int num_variables_ = 0, num_rows_ = 0, num_values_ = 0;

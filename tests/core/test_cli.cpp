@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "ocelot/output.hpp"
+#include "ocelot/solver.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -212,7 +213,7 @@ nlohmann::json readSummary(const fs::path& dir) {
 std::string tallyOf(const nlohmann::json& summary) {
   int failed = 0;
   for (const auto& it : summary["mpc_iterations"])
-    if (it["status"] != "success" && it["status"] != "acceptable") ++failed;
+    if (!ocelot::solveStatusNameSucceeded(it["status"].get<std::string>())) ++failed;
   return std::to_string(summary["mpc_iterations"].size()) + " MPC iterations, " +
          std::to_string(failed) + " failed";
 }

@@ -464,3 +464,35 @@ TEST(ConfigValues, NamesInOutputFilesAreRestricted) {
   expectRefused(cases);
   EXPECT_NO_THROW(build(std::string(kBase) + "variables:\n  - {name: p.q-r_1, kind: parameter}\n"));
 }
+
+// A plugin entry may carry the settings of other plugins of its kind, each in
+// a block named after it: the selected plugin's block is used, the others are
+// checked against their own schemas, and one `plugin:` switches.
+TEST(ConfigStructure, SettingsBlocksOfOtherPluginsSwitchWithThePluginKey) {
+  std::string text = kBase;
+  const std::string solver = "solver: {plugin: ipopt}";
+  const auto with = [&](const std::string& entry) {
+    std::string t = text;
+    t.replace(t.find(solver), solver.size(), entry);
+    return t;
+  };
+  const std::string both =
+      "solver: {plugin: ipopt, ipopt: {options: {tol: 1.0e-6}}, riccati_ipm: {tol: 1.0e-5}}";
+  EXPECT_NO_THROW(build(with(both)));
+  std::string switched = both;
+  switched.replace(switched.find("plugin: ipopt"), 13, "plugin: riccati_ipm");
+  EXPECT_NO_THROW(build(with(switched)));
+  // A typo in the block of the plugin not selected is still caught, with its block named.
+  expectErrorContaining<ConfigError>(
+      [&] { build(with("solver: {plugin: ipopt, riccati_ipm: {tols: 1.0e-5}}")); },
+      {"test.yaml:", "riccati_ipm", "settings block", "tols"});
+  // A key both in the entry and in the selected plugin's block.
+  expectErrorContaining<ConfigError>(
+      [&] {
+        build(with("solver: {plugin: riccati_ipm, tol: 1.0e-5, riccati_ipm: {tol: 1.0e-6}}"));
+      },
+      {"test.yaml:", "'tol' is given both in the entry and in its block 'riccati_ipm'"});
+  expectErrorContaining<ConfigError>(
+      [&] { build(with("solver: {plugin: ipopt, riccati_ipm: 3}")); },
+      {"settings block 'riccati_ipm' must be a map"});
+}

@@ -616,3 +616,48 @@ TEST(Mpc, ADurationOfTooManyOrNoIterationsIsAnError) {
   settings.max_iterations = MpcSettings::kMaxRunIterations + 1;
   expectErrorContaining<ConfigError>([&] { mpcIterationCount(settings, dt); }, {"max_iterations"});
 }
+
+// Real-time iterations (riccati_ipm): after the converged first solve, each MPC
+// iteration is one linearisation and a budget of QP iterations; every plan
+// meets the dynamics and the initial state, none fails, the budget holds, and
+// the regulation reaches its reference as the converged MPC does.
+TEST(Mpc, RealTimeIterationsMeetTheDynamicsWithinTheirBudget) {
+  ocelot::Setup s = load("double_integrator_mpc.yaml",
+                         {"solver={plugin: riccati_ipm, warm_start: {real_time_iterations: true, "
+                          "rti_qp_iterations: 4}}"});
+  auto nlp = s.transcription->transcribe(s.problem);
+  const int pos = s.problem->layout.get("position").offset;
+  const int acc = s.problem->layout.get("acceleration").offset;
+  double last_position = 0.0, largest_acceleration = 0.0;
+  double worst_dynamics = 0.0;
+  auto observer = [&](const std::vector<std::vector<double>>& knots, const std::vector<double>&,
+                      const MpcIterationRecord&, const MpcContext& ctx) {
+    last_position = knots.back()[pos];
+    largest_acceleration = std::max(largest_acceleration, std::abs(knots.back()[acc]));
+    // The applied plan satisfies every defect and the initial state.
+    auto& tn = const_cast<MpcContext&>(ctx).nlp();
+    const NlpStructure& st = tn.structure();
+    std::vector<double> g(st.num_constraints), gl(st.num_constraints), gu(st.num_constraints),
+        xl(st.num_variables), xu(st.num_variables);
+    ASSERT_TRUE(tn.constraints(ctx.solution().data(), g.data()));
+    tn.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+    const StageStructure& stages = *tn.stageStructure();
+    for (const auto& interval : stages.intervals)
+      for (int j = interval.defect_rows.begin; j < interval.defect_rows.end(); ++j)
+        worst_dynamics = std::max(worst_dynamics, std::abs(g[j]));
+  };
+  MpcResult r = runMpc(*nlp, *s.solver, s.mpc, s.hooks, observer, nullptr);
+  ASSERT_EQ(r.iterations.size(), 40u);
+  EXPECT_TRUE(solveSucceeded(r.iterations[0].status));
+  for (size_t i = 1; i < r.iterations.size(); ++i) {
+    const MpcIterationRecord& rec = r.iterations[i];
+    EXPECT_EQ(rec.status, SolveStatus::RealTimeIteration) << i << ": " << rec.message;
+    EXPECT_EQ(rec.linearizations, 1) << i;
+    EXPECT_GE(rec.qp_iterations, 1) << i;
+    EXPECT_LE(rec.qp_iterations, 4) << i;
+    EXPECT_FALSE(rec.used_fallback) << i;
+  }
+  EXPECT_LT(worst_dynamics, 1e-8);
+  EXPECT_NEAR(last_position, 1.0, 0.05);
+  EXPECT_LE(largest_acceleration, 5.0 + 1e-6);  // the bound holds
+}

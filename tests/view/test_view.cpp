@@ -454,7 +454,7 @@ TEST_F(View, RunRecordsTheVisualsAndNothingVisualIsAnError) {
   const fs::path l = dir_ / "lynx";
   const Result lr = run(std::string(OCELOT_CLI) + " run " + kLynx + " --output " + l.string() +
                         " --single-horizon --quiet --set horizon.intervals=3"
-                        " --set solver.options.max_iter=2");
+                        " --set solver.ipopt.options.max_iter=2");
   ASSERT_TRUE(fs::exists(l / "visual.json")) << lr.out;
   const Csv traj = readCsv(l / "trajectory.csv");
   const Csv frames = readCsv(l / "visual.csv");

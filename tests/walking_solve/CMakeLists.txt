@@ -8,6 +8,6 @@ target_compile_definitions(walking_solve_tests PRIVATE OCELOT_SOURCE_DIR="${PROJ
   OCELOT_CLI="$<TARGET_FILE:ocelot_cli>")
 add_dependencies(walking_solve_tests ocelot_cli ocelot_walking_hooks ocelot_walking_robot
   ocelot_walking_contacts ocelot_walking_tasks ocelot_basic ocelot_trapezoidal
-  ocelot_multiple_shooting ocelot_ipopt)
+  ocelot_multiple_shooting ocelot_ipopt ocelot_riccati_ipm)
 gtest_discover_tests(walking_solve_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS slow TIMEOUT 900)

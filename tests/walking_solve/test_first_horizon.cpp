@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 
 #include "ocelot/config.hpp"
@@ -25,10 +27,18 @@ struct Plan {
   TranscribedNlp::Violation violation;  // of every NLP row and bound, at the plan
 };
 
-Plan solveFirstHorizon() {
+// The iCub model, read by path: $OCELOT_ICUB_URDF or ../shared next to the source tree.
+std::string icubUrdf() {
+  if (const char* env = std::getenv("OCELOT_ICUB_URDF")) return env;
+  return std::string(OCELOT_SOURCE_DIR) + "/../shared/robots/iCubGazeboV2_5/model.urdf";
+}
+
+Plan solveFirstHorizon(const std::string& config, const std::string& solver,
+                       const std::vector<std::string>& sets = {}) {
   PluginRegistry registry;
-  registry.loadAll();
-  Config c = loadConfig(std::string(OCELOT_SOURCE_DIR) + "/robots/lynx/walking.yaml");
+  Config c = loadConfig(std::string(OCELOT_SOURCE_DIR) + "/" + config);
+  applyOverride(c, "solver.plugin=" + solver);
+  for (const auto& set : sets) applyOverride(c, set);
   Setup s = buildSetup(c, registry);
   auto nlp = s.transcription->transcribe(s.problem);
   Plan plan;
@@ -37,15 +47,15 @@ Plan solveFirstHorizon() {
   plan.mass = s.resources.get<RobotResource>("robot", "test")->mass();
   const VariableLayout& L = s.problem->layout;
   for (int i = 0; i < L.knotSize(); ++i) plan.table.names.push_back(L.componentName(i));
-  plan.table.source = "lynx first horizon";
+  plan.table.source = config + " first horizon";
   std::vector<double> z(L.knotSize());
   for (int k = 0; k < nlp->numKnots(); ++k) {
     nlp->knotVector(plan.result.solution.x.data(), k, z.data());
     plan.table.time.push_back(nlp->knotTime(plan.result.solution.x.data(), k));
     plan.table.rows.push_back(z);
   }
-  std::cout << "lynx first horizon: " << solveStatusName(plan.result.status) << ", "
-            << plan.result.iterations << " Ipopt iterations, " << plan.result.solve_time_s
+  std::cout << config << " first horizon, " << solver << ": " << solveStatusName(plan.result.status)
+            << ", " << plan.result.iterations << " iterations, " << plan.result.solve_time_s
             << " s\n";
   return plan;
 }
@@ -64,9 +74,9 @@ double footForce(const KnotTable& t, int k, const std::string& foot) {
 
 }  // namespace
 
-// One test, so that ctest (a process per test) solves the horizon once.
-TEST(LynxFirstHorizon, ConvergesAndPlansAStepWithValidContactPhysics) {
-  const Plan p = solveFirstHorizon();
+// The checks of a plan that steps: converged, a step after a weight shift,
+// valid contact physics at every knot.
+void expectAStepWithValidContactPhysics(const Plan& p) {
   EXPECT_TRUE(solveSucceeded(p.result.status)) << p.result.message;
 
   // A step after a weight shift.
@@ -111,4 +121,20 @@ TEST(LynxFirstHorizon, ConvergesAndPlansAStepWithValidContactPhysics) {
   // Friction cones, force-rate inequalities (eq. 7), M_f, M_V and the other bounds are
   // NLP rows: all hold to 1e-4 of the weight.
   EXPECT_LT(p.violation.value, 1e-4 * p.mass * kGravity) << p.violation.where;
+}
+
+// One test per solve, so that ctest (a process per test) solves each horizon once.
+TEST(LynxFirstHorizon, ConvergesAndPlansAStepWithValidContactPhysics) {
+  expectAStepWithValidContactPhysics(solveFirstHorizon("robots/lynx/walking.yaml", "ipopt"));
+}
+
+TEST(LynxFirstHorizon, RiccatiIpmPlansAStepWithValidContactPhysics) {
+  expectAStepWithValidContactPhysics(solveFirstHorizon("robots/lynx/walking.yaml", "riccati_ipm"));
+}
+
+TEST(IcubFirstHorizon, RiccatiIpmPlansAStepWithValidContactPhysics) {
+  if (!std::ifstream(icubUrdf()).good())
+    GTEST_SKIP() << "iCub model not found at " << icubUrdf() << " (set OCELOT_ICUB_URDF)";
+  expectAStepWithValidContactPhysics(
+      solveFirstHorizon("examples/icub_walking.yaml", "riccati_ipm", {"robot.urdf=" + icubUrdf()}));
 }

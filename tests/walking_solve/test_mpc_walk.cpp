@@ -42,7 +42,7 @@ TEST(LynxMpcWalk, ThreeSecondsOfRecedingHorizonWalkingStepWithValidContactPhysic
   const std::string command = std::string(OCELOT_CLI) + " run " + kConfig + " --output " +
                               out.string() +
                               " --set mpc.duration=3"
-                              " --set solver.warm_start_options.max_wall_time=1e6";
+                              " --set solver.ipopt.warm_start_options.max_wall_time=1e6";
   std::cout << command << "\n";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
 
@@ -79,7 +79,7 @@ TEST(LynxMpcWalk, ThreeSecondsOfRecedingHorizonWalkingStepWithValidContactPhysic
   int failed = 0;
   for (const auto& it : iterations) {
     const std::string status = it["status"].as<std::string>();
-    if (status != "success" && status != "acceptable") {
+    if (!ocelot::solveStatusNameSucceeded(status)) {
       ++failed;
       EXPECT_TRUE(it["used_fallback"].as<bool>() || it["applied_unconverged"].as<bool>())
           << "a failed iteration must be reported and the run go on";

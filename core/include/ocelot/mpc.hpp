@@ -22,6 +22,17 @@ struct MpcIterationRecord {
   double linear_solver_time_s =
       -1.0;  // of solve_time_s: KKT factorisations and solves (-1: unknown)
   int solver_iterations = 0;
+  // Linearisations and iterations on their subproblems (a real-time iteration:
+  // one or two, and a budget of QP iterations), and of solve_time_s the
+  // factorisations; negative when the solver does not report them.
+  int linearizations = -1;
+  int qp_iterations = -1;
+  double factorization_time_s = -1.0;
+  // Path rows the plan violates that the solver softened (a real-time plan
+  // meets only the dynamics and the initial state exactly); the worst by name.
+  int softened_rows = 0;
+  double softened_violation = 0.0;
+  std::string softened_worst;
   SolveStatus status = SolveStatus::Failed;
   std::string message;
   double objective = 0.0;

@@ -75,6 +75,12 @@ struct SummaryIteration {
   double eval_time_s = std::numeric_limits<double>::quiet_NaN();
   double linear_solver_time_s = std::numeric_limits<double>::quiet_NaN();
   int solver_iterations = 0;
+  int linearizations = -1;  // -1: not reported (or a run before they were)
+  int qp_iterations = -1;
+  double factorization_time_s = std::numeric_limits<double>::quiet_NaN();
+  int softened_rows = 0;
+  double softened_violation = 0.0;
+  std::string softened_worst;
   std::string status;
   double objective = std::numeric_limits<double>::quiet_NaN();
   bool used_fallback = false;

@@ -38,6 +38,10 @@ struct PrimalDual {
 enum class SolveStatus {
   Success,
   Acceptable,
+  // A real-time iteration: a budget of iterations on a linearisation, not
+  // converged; the plan meets the dynamics and the initial state, and the
+  // path rows it violates are in SolveResult::softened_rows.
+  RealTimeIteration,
   Infeasible,
   MaxIterations,
   RestorationFailed,
@@ -46,8 +50,11 @@ enum class SolveStatus {
   Failed,
 };
 const char* solveStatusName(SolveStatus status);
+// Whether a status, by its name (as summary.json writes it), is a solve whose plan applies.
+bool solveStatusNameSucceeded(const std::string& name);
 inline bool solveSucceeded(SolveStatus s) {
-  return s == SolveStatus::Success || s == SolveStatus::Acceptable;
+  return s == SolveStatus::Success || s == SolveStatus::Acceptable ||
+         s == SolveStatus::RealTimeIteration;
 }
 
 struct SolveResult {
