@@ -135,10 +135,9 @@ solver:
     # (10 s walks, docs/walking.md).
     warm_start_options: {acceptable_tol: 1.0e-2, acceptable_iter: 1, max_iter: 100,
                          mu_min: 1.0e-3,
-                         perturb_dec_fact: 0.333333, obj_scaling_factor: 1, alpha_for_y: primal,
-                         # And a deadline: 100 warm iterations took up to 8.6 s on a
-                         # slow host (docs/walking.md); whatever the host, none is over 9 s.
-                         max_wall_time: 9.0}
+                         perturb_dec_fact: 0.333333, obj_scaling_factor: 1, alpha_for_y: primal}
+    # No wall-clock deadline: the budget is max_iter, so the walk is the same on
+    # any host (the deadline of 9 s acted on slow hosts only; benchmarks/RESULTS.md).
     carry_regularization: always
     # 0.1 instead of 1/3 for the first horizon (362 -> 150 iterations); the warm
     # starts use it too (the 10 s walk in docs/walking.md is measured with it).

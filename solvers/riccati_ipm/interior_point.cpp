@@ -322,7 +322,7 @@ class InteriorPoint::Run {
   bool has_feasible_ = false;
   // The linearisation point of a real-time iteration and its values there.
   std::vector<double> w0_, c0_, g0_, dw_work_, hd_work_;
-  double f0_ = 0.0;
+  double f0_ = 0.0, model_delta_ = 0.0;
   bool scaling_valid_ = false;
   double gradient_obj_scale_ = 1.0;
   double obj_scale_ = 1.0, f_ = 0.0, ft_ = 0.0, mu_ = 0.1, delta_w_last_ = 0.0, delta_w_ = 0.0;
@@ -1553,6 +1553,8 @@ void InteriorPoint::Run::modelAt(const std::vector<double>& w, double& f, double
     hd_work_[r] += hess_[e] * dw_work_[col];
     if (r != col) hd_work_[col] += hess_[e] * dw_work_[r];
   }
+  // The model's Hessian includes the regularisation that made it convex.
+  for (int i = 0; i < n_; ++i) hd_work_[i] += model_delta_ * dw_work_[i];
   f = f0_;
   for (int i = 0; i < n_; ++i) {
     f += (g0_[i] + 0.5 * hd_work_[i]) * dw_work_[i];
@@ -1579,6 +1581,33 @@ SolveResult InteriorPoint::Run::solveRealTime(const PrimalDual* start,
   try {
     classify();
     initialise(start);
+    // Centre the start (a QP solver's cold start at the shifted plan): every
+    // bound multiplier z = mu0 / distance, elastic variables at least mu0 / rho.
+    // The shifted duals are off the central path, and an interior-point method
+    // started there takes tiny steps.
+    {
+      const double mu0 = o_.rti_mu_init;
+      for (int i = 0; i < n_; ++i) {
+        if (has_l_[i]) zl_[i] = mu0 / (w_[i] - xl_[i]);
+        if (has_u_[i]) zu_[i] = mu0 / (xu_[i] - w_[i]);
+      }
+      for (int j = 0; j < m_; ++j) {
+        const Row r = row_[j];
+        if (r == Row::Inequality || r == Row::ElasticIneq) {
+          if (row_has_l_[j]) zsl_[j] = mu0 / (s_[j] - sl_[j]);
+          if (row_has_u_[j]) zsu_[j] = mu0 / (su_[j] - s_[j]);
+        }
+        if (r == Row::Elastic || r == Row::ElasticIneq) {
+          const double t_min = mu0 / rho_;
+          const double base = r == Row::Elastic ? target_[j] : s_[j];
+          tl_[j] = std::max(base - c_[j], 0.0) + t_min;
+          tu_[j] = std::max(c_[j] - base, 0.0) + t_min;
+          ztl_[j] = mu0 / tl_[j];
+          ztu_[j] = mu0 / tu_[j];
+        }
+      }
+      mu_ = mu0;
+    }
     for (int lin = 0; lin < o_.rti_linearizations; ++lin) {
       // Linearise at w_.
       if (lin > 0 && !evalC(w_.data(), c_.data())) throwEval(nlpError("the constraints"));
@@ -1589,15 +1618,23 @@ SolveResult InteriorPoint::Run::solveRealTime(const PrimalDual* start,
       c0_ = c_;
       g0_ = grad_;
       f0_ = f_;
+      model_delta_ = 0.0;
       for (int it = 0; it < o_.rti_qp_iterations; ++it) {
         if (stop.load(std::memory_order_relaxed)) break;
         // The model's error: stop early when the quadratic model is solved.
         const Errors e = errors(0.0);
         if (e.scaled <= o_.tol && e.primal_unscaled <= o_.constr_viol_tol) break;
-        if (!factorizeWithCorrection(stats))
+        // The first factorisation decides the regularisation; it then belongs to
+        // the model (W + delta I), so that every QP iteration is a Newton step
+        // of the same convex QP. It only grows if a later one needs more.
+        if (!factorizeWithCorrection(stats, model_delta_))
           throw Failure{SolveStatus::Failed,
                         "riccati_ipm: no regularisation made the real-time iteration's model "
                         "convex"};
+        if (delta_w_ > model_delta_) {
+          model_delta_ = delta_w_;
+          modelAt(w_, f_, c_.data(), grad_.data());
+        }
         // Probing: the affine step decides sigma; then the step for sigma mu.
         rowResiduals(c_.data(), s_.data(), tl_.data(), tu_.data(), resid_.data());
         const double mu_avg = complementarity0();
@@ -1621,6 +1658,13 @@ SolveResult InteriorPoint::Run::solveRealTime(const PrimalDual* start,
         for (int j = 0; j < m_; ++j) lam_[j] += ap * sol_[n_ + j];
         modelAt(w_, f_, c_.data(), grad_.data());
         ++qp_iterations;
+        if (o_.print_level >= 1) {
+          const Errors em = errors(0.0);
+          std::printf(
+              "  rti %d.%d: mu %.2e alpha %.2e/%.2e model inf_pr %.2e inf_du %.2e "
+              "compl %.2e\n",
+              lin, it, mu_, ap, ad, em.primal_unscaled, em.dual_unscaled, em.compl_unscaled);
+        }
       }
     }
     // Restore the dynamics and the initial state: chord steps with the last
@@ -1636,6 +1680,11 @@ SolveResult InteriorPoint::Run::solveRealTime(const PrimalDual* start,
       }
       if (worst <= o_.rti_dynamics_tol) break;
       kkt_.stateCorrection(resid_.data(), dw_work_.data());
+      if (o_.print_level >= 1) {
+        double step = 0.0;
+        for (double v : dw_work_) step = std::max(step, std::abs(v));
+        std::printf("  rti projection %d: dynamics %.2e, state step %.2e\n", sweep, worst, step);
+      }
       for (int i = 0; i < n_; ++i) w_[i] += dw_work_[i];
       if (!evalC(w_.data(), c_.data())) throwEval(nlpError("the constraints"));
     }

@@ -93,6 +93,7 @@ struct IpmOptions {
   int rti_qp_iterations = 10;
   int rti_projection_sweeps = 5;
   double rti_dynamics_tol = 1e-8;
+  double rti_mu_init = 0.1;  // the centred start's complementarity
   // Parallelism and output.
   int threads = 1;
   int print_level = 0;  // 0 silent, 1 a line per iteration

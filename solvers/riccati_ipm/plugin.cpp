@@ -292,6 +292,11 @@ const std::vector<OptionSpec>& optionSpecs() {
               "keep (in the rows' units); a plan that misses it ends the solve as failed",
               0, 1, true),
        setDouble<&O::rti_dynamics_tol>},
+      {number("rti_mu_init", "0.1",
+              "Real-time iterations: each bound multiplier starts at this over its distance "
+              "to the bound (a centred start at the shifted plan)",
+              0, 1e6, true),
+       setDouble<&O::rti_mu_init>},
       {integer("print_level", "0",
                "0: silent; 1: a line per iteration; 2: also the refinement residuals", 0, 2),
        setInt<&O::print_level>},

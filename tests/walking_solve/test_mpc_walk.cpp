@@ -37,12 +37,8 @@ TEST(LynxMpcWalk, ThreeSecondsOfRecedingHorizonWalkingStepWithValidContactPhysic
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / ("ocelot_lynx_mpc_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  // Without the shipped warm-start deadline (max_wall_time 9 s): the host's load must
-  // not decide the path.
   const std::string command = std::string(OCELOT_CLI) + " run " + kConfig + " --output " +
-                              out.string() +
-                              " --set mpc.duration=3"
-                              " --set solver.ipopt.warm_start_options.max_wall_time=1e6";
+                              out.string() + " --set mpc.duration=3";
   std::cout << command << "\n";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
 
